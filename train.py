@@ -406,6 +406,8 @@ def versions() -> dict[str, str]:
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     """YAML section + CLI overrides -> the resolved configuration (plain data, saved as config.yaml)."""
+    from drill_env.envs.core import observation_names
+
     algo = args.algo
     env_id = args.env_id or DEFAULT_ENV_ID
     cfg_path = Path(args.config) if args.config else default_config_path(algo)
@@ -433,6 +435,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         "algo": algo,
         "env_id": env_id,
         "env_kwargs": _plain(env_kwargs),
+        # the observation layout the model learns on (a later env version may add entries)
+        "observation_names": observation_names(bool(env_kwargs.get("downhole", True))),
         "seed": args.seed,
         "total_timesteps": int(total),
         "n_envs": int(n_envs),

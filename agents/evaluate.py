@@ -16,14 +16,17 @@ Per-episode metrics (``info`` of every 0.01 s control interval):
   windows (:func:`drill_env.metrics.stick_slip_index`, the project's one definition), computed on
   the episode after the first ``--settle`` seconds (default 10 s). Every episode starts in developed
   stick-slip (the env's warm-up), so for a 30 s episode this is the one full 20 s window 10–30 s:
-  the vibration a controller leaves, not the one it inherited. An episode that ended (bit bounce)
-  less than half a window after ``settle`` is measured over its last 20 s (all of it if shorter).
+  the vibration a controller leaves, not the one it inherited. An episode that ended early
+  (``terminate_on_bounce``) less than half a window after ``settle`` is measured over its last 20 s (all of it if shorter).
   ``stick_slip_index_episode`` is the same index over the whole episode (one 30 s window).
 * ``stuck_fraction``: fraction of the episode's time the bit is in torsional stick.
 * ``rop_m_per_h``: mean rate of penetration (drilled depth / duration).
 * ``mse_mpa``: mechanical specific energy, bit work / drilled volume, summed over the control
   intervals that drilled (per-interval ``mse × depth``).
-* ``bounces``: 1 if the episode ended by bit bounce (its mean is the fraction of episodes).
+* ``off_bottom_fraction``: fraction of the episode's time the bit is off bottom (bit bouncing).
+* ``bounces``: 1 if the bit left the rock at least once in the episode (its mean is the fraction
+  of episodes); with ``terminate_on_bounce=True`` such an episode ends there.
+* ``backward_fraction``: fraction of the episode's time the bit turns backwards.
 * ``return``: sum of the rewards.
 
 Summary: mean over episodes and a 95 % interval (Student t over episodes; Wilson score interval for
@@ -59,15 +62,17 @@ __all__ = [
     "main",
 ]
 
-METRICS = ("stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bounces", "return")
-EXTRA_METRICS = ("stick_slip_index_episode", "duration_s", "return_scaled")
+METRICS = ("stick_slip_index", "stuck_fraction", "off_bottom_fraction", "rop_m_per_h", "mse_mpa", "bounces", "return")
+EXTRA_METRICS = ("stick_slip_index_episode", "backward_fraction", "duration_s", "return_scaled")
 REFERENCE_DT = 0.01  # [s] the default control interval: ``return_scaled`` counts rewards per 0.01 s
 LABELS = {
     "stick_slip_index": "stick-slip index",
     "stuck_fraction": "stuck fraction",
     "rop_m_per_h": "ROP [m/h]",
     "mse_mpa": "MSE [MPa]",
-    "bounces": "bounces",
+    "off_bottom_fraction": "time off bottom",
+    "backward_fraction": "time turning backwards",
+    "bounces": "episodes with bit bounce",
     "return": "return",
     "stick_slip_index_episode": "index, whole episode",
     "return_scaled": "return per 0.01 s intervals",
@@ -142,8 +147,10 @@ def model_entry(path: str, algo: str | None = None) -> Entry:
 
 # ---------------------------------------------------------------------------------------- metrics
 def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Sequence[float], mse: Sequence[float],
-                    rewards: Sequence[float], bounced: bool, control_dt: float, settle: float = 10.0) -> dict[str, float]:
-    """Metrics of one episode from its per-interval ``info`` values (see the module docstring)."""
+                    rewards: Sequence[float], bounced: bool, control_dt: float, settle: float = 10.0,
+                    off_bottom: Sequence[float] | None = None, backward: Sequence[float] | None = None) -> dict[str, float]:
+    """Metrics of one episode from its per-interval ``info`` values (see the module docstring);
+    ``off_bottom`` and ``backward`` are the per-interval fractions (default: none)."""
     from drill_env.metrics import WINDOW_S, stick_slip_index
 
     om = np.asarray(bit_rpm, float)
@@ -165,8 +172,10 @@ def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Seque
         "stuck_fraction": float(np.mean(stuck)),
         "rop_m_per_h": float(rop.mean()),
         "mse_mpa": float((mse[ok] * rop[ok]).sum() / depth) if depth > 0 else float("nan"),
+        "off_bottom_fraction": float(np.mean(off_bottom)) if off_bottom is not None and len(off_bottom) else 0.0,
         "bounces": 1.0 if bounced else 0.0,
         "return": float(np.sum(rewards)),
+        "backward_fraction": float(np.mean(backward)) if backward is not None and len(backward) else 0.0,
         "stick_slip_index_episode": stick_slip_index(t, om),
         "duration_s": float(dur),
         # the env's reward is per control interval: weight each by its length so that policies
@@ -267,7 +276,7 @@ def run_episode(env, policy, seed: int, settle: float = 10.0, record: bool = Fal
     obs, info = env.reset(seed=seed)
     policy.reset()
     cdt = float(env.unwrapped.config.control_dt)
-    bit, stuck, rop, mse, rew, sp, wob = [], [], [], [], [], [], []
+    bit, stuck, rop, mse, rew, sp, wob, off, back = [], [], [], [], [], [], [], [], []
     state = None
     start = np.ones(1, bool)
     bounced = False
@@ -284,14 +293,16 @@ def run_episode(env, policy, seed: int, settle: float = 10.0, record: bool = Fal
         stuck.append(inf["stuck_fraction"])
         rop.append(inf["rop_m_per_h"])
         mse.append(inf["mse_mpa"])
+        off.append(inf["off_bottom_fraction"])
+        back.append(inf["backward_fraction"])
+        bounced = bounced or bool(inf["bounced"])
         rew.append(float(r))
         if record:
             sp.append(inf["rig_rpm_setpoint"])
             wob.append(inf["surface_wob_kn"])
         if term or trunc:
-            bounced = bool(inf.get("bounced", False))
             break
-    m = episode_metrics(bit, stuck, rop, mse, rew, bounced, cdt, settle)
+    m = episode_metrics(bit, stuck, rop, mse, rew, bounced, cdt, settle, off, back)
     m["seed"] = int(seed)
     sc = info.get("scenario", {})
     for k in SCENARIO_KEYS:
@@ -371,7 +382,8 @@ def _fmt(m: float, lo: float, hi: float, digits: int) -> str:
 def format_table(ev: Evaluation, markdown: bool = False) -> str:
     """The comparison table: mean [95 % interval] per policy and metric."""
     s = ev.summary()
-    cols = [("stick_slip_index", 3), ("stuck_fraction", 4), ("rop_m_per_h", 2), ("mse_mpa", 1), ("bounces", 0), ("return", 0),
+    cols = [("stick_slip_index", 3), ("stuck_fraction", 4), ("off_bottom_fraction", 4), ("rop_m_per_h", 2), ("mse_mpa", 1),
+            ("bounces", 0), ("return", 0),
             ("stick_slip_index_episode", 3)]
     if any(not np.allclose(ev.values(nm, "return"), ev.values(nm, "return_scaled")) for nm in ev.names):
         cols.append(("return_scaled", 0))
@@ -414,8 +426,9 @@ def describe_metrics(ev: Evaluation) -> str:
     return (f"{n} episodes per policy, seeds {ev.seeds[0]}..{ev.seeds[-1]} (paired: same scenarios); mean [95 % t interval]. "
             f"stick-slip index = (max - min)/(2 mean) of bit speed over 20 s windows (drill_env.metrics), after the first "
             f"{ev.settle:g} s of each episode (the env starts every episode in developed stick-slip); stuck fraction = time in "
-            f"torsional stick; ROP = mean rate of penetration; MSE = bit work / drilled volume; bounces = episodes ended by bit "
-            f"bounce; return = sum of rewards.")
+            f"torsional stick; time off bottom = time the bit is off the rock (bouncing); ROP = mean rate of penetration; "
+            f"MSE = bit work / drilled volume; episodes with bit bounce = episodes in which the bit left the rock at least once; "
+            f"return = sum of rewards.")
 
 
 def write_json(ev: Evaluation, path: str | Path) -> None:
@@ -444,7 +457,7 @@ def plot(ev: Evaluation, path: str | Path) -> None:
     fig = plt.figure(figsize=(15, max(7.0, 1.35 * n + 1.5)))
     outer = fig.add_gridspec(1, 2, width_ratios=[1.6, 1.4], wspace=0.28)
     left = outer[0].subgridspec(n, 1, hspace=0.65)
-    right = outer[1].subgridspec(3, 2, hspace=0.45, wspace=0.12)
+    right = outer[1].subgridspec(4, 2, hspace=0.55, wspace=0.12)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     col = [colors[i % len(colors)] for i in range(n)]
     ax0 = None
@@ -458,7 +471,7 @@ def plot(ev: Evaluation, path: str | Path) -> None:
             ax.axvline(ev.settle, color="0.7", lw=0.8, ls="--")
         ep = ev.episodes[nm][0]
         ax.set_title(f"{nm}: index {ep['stick_slip_index']:.2f}, stuck {100 * ep['stuck_fraction']:.1f} %"
-                     + (f", bounced at {ep['duration_s']:.1f} s" if ep["bounces"] else ""), fontsize=8.5, loc="left")
+                     + (f", off bottom {100 * ep['off_bottom_fraction']:.1f} %" if ep["bounces"] else ""), fontsize=8.5, loc="left")
         ax.set_ylabel("rpm", fontsize=8)
         ax.tick_params(labelsize=7)
         if i == 0:
@@ -468,7 +481,7 @@ def plot(ev: Evaluation, path: str | Path) -> None:
         else:
             ax.set_xlabel(f"time [s] — episode seed {ev.seeds[0]} ({ep.get('rpm', float('nan')):.0f} rpm, "
                           f"{ep.get('wob_kn', float('nan')):.1f} kN); dashed: start of the index window", fontsize=8)
-    mets = ["stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bounces", "return"]
+    mets = ["stick_slip_index", "stuck_fraction", "off_bottom_fraction", "rop_m_per_h", "mse_mpa", "bounces", "return"]
     y = np.arange(n)[::-1]
     for j, k in enumerate(mets):
         ax = fig.add_subplot(right[j // 2, j % 2])

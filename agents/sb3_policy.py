@@ -60,6 +60,9 @@ class TrainedPolicy:
     epsilon: float = 1e-8
     clip_obs: float = 10.0
     config: dict[str, Any] = field(default_factory=dict)
+    # positions of the model's observation entries in the env's observation, when the model was
+    # trained on an older layout (drill-env 0.1 had no off-bottom entry); None: the same layout
+    obs_index: np.ndarray | None = None
 
     @property
     def normalizes(self) -> bool:
@@ -75,6 +78,8 @@ class TrainedPolicy:
         """Raw observation(s) → what the network saw in training (float32)."""
         obs = np.asarray(obs, dtype=np.float32)
         n = self.model.observation_space.shape[0]
+        if self.obs_index is not None and obs.ndim <= 2 and obs.shape[-1] > n:
+            obs = obs[..., self.obs_index]
         if obs.shape[-1:] != (n,) or obs.ndim > 2:
             raise ValueError(f"{self.name}: observation of shape {obs.shape}, expected ({n},) or (n, {n})")
         if self.obs_mean is None:
@@ -247,6 +252,7 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
     name = f"{algo}:{str(path).rstrip('/')}"
     pol = TrainedPolicy(model=model, algo=algo, env_id=env_id, env_kwargs=env_kwargs, name=name, model_path=str(zp),
                         stats_path=None if stats_path is None else str(stats_path), config=cfg)
+    pol.obs_index = _observation_index(cfg, env_kwargs, model.observation_space.shape[0], zp)
     if stats_path is not None:
         st = _load_stats(stats_path)
         n = model.observation_space.shape[0]
@@ -255,3 +261,34 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
         if st["norm_obs"]:
             pol.obs_mean, pol.obs_var, pol.epsilon, pol.clip_obs = st["mean"], st["var"], st["epsilon"], st["clip_obs"]
     return pol
+
+
+def _observation_index(cfg: dict[str, Any], env_kwargs: dict[str, Any], n_model: int, zp: Path) -> np.ndarray | None:
+    """Where the model's observation entries sit in today's observation of its env options.
+
+    ``config.yaml`` lists them as ``observation_names`` (train.py writes it); a run without the list
+    whose size is that of an older layout (:data:`drill_env.envs.core.OBS_ADDED`) gets that layout."""
+    from drill_env.envs.core import OBS_ADDED, observation_names
+
+    now = observation_names(bool(env_kwargs.get("downhole", True)))
+    names = cfg.get("observation_names")
+    if names is None:
+        if n_model == len(now):
+            return None
+        added: list[str] = []
+        for version in sorted(OBS_ADDED, reverse=True):
+            added += OBS_ADDED[version]
+            old = [x for x in now if x not in added]
+            if len(old) == n_model:
+                names = old
+                break
+        else:
+            raise PolicyLoadError(f"{zp}: the model observes {n_model} entries, today's env {len(now)} ({', '.join(now)}), "
+                                  f"and config.yaml has no observation_names to match them")
+    missing = [x for x in names if x not in now]
+    if missing or len(names) != n_model:
+        raise PolicyLoadError(f"{zp}: observation_names {list(names)} do not fit the model ({n_model} entries) "
+                              f"or today's env (unknown: {missing})")
+    if list(names) == now:
+        return None
+    return np.array([now.index(x) for x in names], dtype=np.intp)

@@ -35,6 +35,8 @@ class ControllerRun:
     stuck: np.ndarray
     rop: np.ndarray  # [m/h]
     mse: np.ndarray  # [MPa]
+    off_bottom: np.ndarray  # fraction of each interval off bottom
+    backward: np.ndarray  # fraction of each interval turning backwards
     status: str
     end_time: float
     meta: dict = field(default_factory=dict)
@@ -59,6 +61,9 @@ class ControllerRun:
             "omega_max": float(om.max()),
             "omega_mean": float(om.mean()),
             "onset_s": onset_time(self.t, self.stuck > 0),
+            "off_bottom_fraction": float(np.mean(self.off_bottom[m])),
+            "liftoffs": int(np.count_nonzero((self.off_bottom[m][1:] > 0) & (self.off_bottom[m][:-1] == 0)) + (self.off_bottom[m][0] > 0)),
+            "backward_fraction": float(np.mean(self.backward[m])),
             "status": self.status,
         }
 
@@ -100,6 +105,8 @@ def run_controller(name: str, cfg, *, duration: float, perturbation: float, samp
     stuck = np.empty(steps)
     rop = np.empty(steps)
     mse = np.empty(steps)
+    off = np.empty(steps)
+    back = np.empty(steps)
     status = "ok"
     n = 0
     for n in range(1, steps + 1):
@@ -107,6 +114,7 @@ def run_controller(name: str, cfg, *, duration: float, perturbation: float, samp
         obs, reward, terminated, truncated, info = env.step(action)
         i = n - 1
         rpm[i], stuck[i], rop[i], mse[i] = info["bit_rpm_mean"], info["stuck_fraction"], info["rop_m_per_h"], info["mse_mpa"]
+        off[i], back[i] = info["off_bottom_fraction"], info["backward_fraction"]
         if terminated:
             status = "bounced" if info.get("bounced") else "terminated"
             break
@@ -114,7 +122,8 @@ def run_controller(name: str, cfg, *, duration: float, perturbation: float, samp
             break
     env.close()
     t = control_dt * (np.arange(n) + 0.5)
-    return ControllerRun(t, rpm[:n], stuck[:n], rop[:n], mse[:n], status, n * control_dt, {"controller": name, "env_kwargs": env_kwargs})
+    return ControllerRun(t, rpm[:n], stuck[:n], rop[:n], mse[:n], off[:n], back[:n], status, n * control_dt,
+                         {"controller": name, "env_kwargs": env_kwargs})
 
 
 def _runner(name: str):

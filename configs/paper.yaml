@@ -32,7 +32,8 @@ top:
   torque_limit: 60000.0        # motor torque limit, driving and braking [N m]
 numerics:
   dt: 2.0e-3                   # integration step [s] (explicit; stability limit 3.53 ms here)
-  history_points_per_blade: 256  # bit-depth history grid points per blade spacing 2π/n
+  history_points_per_blade: 256  # rock-surface grid points per blade spacing 2π/n
+  on_bounce: continue          # bit off bottom (depth of cut < 0): continue (fly and land) | stop (the paper)
   stability_safety: 0.95       # dt may be at most this fraction of the critical step
 operation:
   wob_kn: 15.0                 # default weight-on-bit W_0 [kN]

@@ -5,15 +5,21 @@ Forces on an ``n``-bladed drag bit of radius ``a`` drilling rock of intrinsic sp
 * cutting, proportional to the total depth of cut ``d``: ``W_c = a ζ ε d``, ``T_c = ½ a² ε d``;
 * wear-flat contact: normal force ``W_f ∈ [0, W_fs]`` with ``W_fs = a ℓ σ``, friction torque
   ``T_f = ½ a γ μ W_f`` (fully mobilised ``T_fs = ½ a² γ μ ℓ σ``);
-* regenerative depth of cut ``d = n [U(t) − U_hist(Φ(t) − 2π/n)]``, the bit depth one blade spacing
-  ago, which is the state-dependent delay ``t_n`` of the paper written in the bit angle (the bit
-  never turns backwards, so ``Φ`` is monotone and indexes the history);
-* regimes: torsional slip (``Ω > 0``) with ``V > 0`` (``W_f = W_fs``), ``V < 0`` (``W_f = 0``) or
+* regenerative depth of cut ``d = n [U − s(Φ mod 2π/n)]``: the bit depth ``U`` below the rock
+  surface ``s`` that the previous blade left at the bit angle ``Φ`` (docs/MODEL.md, "The rock
+  surface under the blades"). The ``n`` blades are identical and evenly spaced, so the bottom-hole
+  surface repeats every blade spacing ``2π/n`` and is kept on a grid of angles over one spacing
+  (:func:`surface_ahead` reads it, :func:`sweep_surface` cuts it). A blade moving forward while
+  below the surface cuts it down to the bit depth; off bottom (``d < 0``) or moving backwards it
+  cuts nothing. For forward rotation without lift-off this is the paper's state-dependent delay,
+  ``s(Φ) = U(t − t_n)`` with ``Φ(t) − Φ(t − t_n) = 2π/n``;
+* regimes: forward slip (``Ω > 0``) with ``V > 0`` (``W_f = W_fs``), ``V < 0`` (``W_f = 0``) or
   axial stick ``V = 0`` (``W_f`` anywhere in ``[0, W_fs]`` as axial balance requires: Filippov's
   convex set-valued law); torsional stick (``Ω = V = 0``) held while the torque the string brings to
-  the bit does not exceed ``T_c + T_fs``; bit bouncing (``d < 0``: no contact, the paper stops).
-  Backward rotation is not modelled: a stuck bit whose string torque falls below ``−T_fs`` (beyond
-  what the wear-flat friction can hold) is reported.
+  the bit lies in the friction band ``[−T_fs, T_c + T_fs]``; backward rotation (``Ω < 0``, below
+  ``−T_fs``): no cutting, reversed wear-flat friction ``T = −½ a γ μ W_f``, ``W = W_f``, until the
+  bit comes to rest inside the band again; off bottom (``d < 0``, bit bouncing): no contact,
+  ``W = T = 0``, the bit flies under the string's forces until it meets the surface again.
 
 :func:`solve_bit` applies the law implicitly at the velocity level (Moreau-type time stepping): it
 receives the bit's velocities at the end of the step *without* the bit forces (``V_f``, ``Ω_f``)
@@ -34,9 +40,17 @@ SLIP_DOWN = 0  # Ω > 0, V > 0, d > 0: wear flats fully mobilised
 AXIAL_STICK = 1  # Ω > 0, V = 0: W_f inside [0, W_fs]
 SLIP_UP = 2  # Ω > 0, V < 0: wear flats lose contact
 STICK = 3  # Ω = 0, V = 0: torsional stick
-BOUNCE = 4  # d < 0: no contact
+BOUNCE = 4  # d < 0: off bottom, no contact
+BACKWARD = 5  # Ω < 0, d >= 0: backward rotation, reversed wear-flat friction, no cutting
 
-REGIME_NAMES = {SLIP_DOWN: "slip, V>0", AXIAL_STICK: "axial stick", SLIP_UP: "slip, V<0", STICK: "torsional stick", BOUNCE: "bit bouncing"}
+REGIME_NAMES = {
+    SLIP_DOWN: "slip, V>0",
+    AXIAL_STICK: "axial stick",
+    SLIP_UP: "slip, V<0",
+    STICK: "torsional stick",
+    BOUNCE: "off bottom (bit bouncing)",
+    BACKWARD: "backward rotation",
+}
 
 __all__ = [
     "SLIP_DOWN",
@@ -44,9 +58,12 @@ __all__ = [
     "SLIP_UP",
     "STICK",
     "BOUNCE",
+    "BACKWARD",
     "REGIME_NAMES",
     "BitRockLaw",
     "solve_bit",
+    "surface_ahead",
+    "sweep_surface",
 ]
 
 
@@ -95,22 +112,81 @@ class BitRockLaw:
 
 
 @njit(cache=True, inline="always")
-def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck):
+def surface_ahead(surf, dphi, blade, phi):
+    """Depth of the rock surface ahead of a blade at bit angle ``phi`` [m]: ``s(Φ mod 2π/n)``, the
+    surface as the previous blade left it, linearly interpolated on the grid ``surf`` (``surf.size``
+    points of spacing ``dphi`` over one blade spacing ``blade = 2π/n``). O(1)."""
+    nh = surf.size
+    x = (phi - blade) / dphi  # the same angle one blade spacing back: same grid cell, whole periods away
+    kc = math.floor(x)
+    k0 = int(kc) % nh
+    if k0 < 0:
+        k0 += nh
+    k1 = k0 + 1
+    if k1 == nh:
+        k1 = 0
+    s0 = surf[k0]
+    return s0 + (x - kc) * (surf[k1] - s0)
+
+
+@njit(cache=True, inline="always")
+def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
+    """Move the blades over one step from bit angle ``phi0`` (bit depth ``u0``) to ``phi1`` (``u1``) and
+    cut the rock surface ``surf``; returns the new ``(k, pending)``.
+
+    ``k`` is the grid point the blades passed last (``k dphi <= Φ < (k + 1) dphi``, whole angles,
+    not reduced) and ``pending`` the depth they cut there. A cut becomes part of the surface once the
+    blade has left its cell, so the look-up inside the cell still sees the surface the previous
+    blade left (``pending`` is the blade's own, just-made cut). Forward over a grid point ``j`` the
+    blade cuts the surface down to the bit depth at that moment (interpolated over the step) where
+    it is below the surface: ``s_j ← max(s_j, U)`` (depth positive downward; a bit above the surface,
+    ``d < 0``, cuts nothing). Backwards it cuts nothing: leaving a cell backwards only makes its
+    pending cut final.
+    """
+    nh = surf.size
+    if phi1 > phi0:
+        while (k + 1.0) * dphi <= phi1:
+            j = int(k) % nh
+            if j < 0:
+                j += nh
+            if pending > surf[j]:
+                surf[j] = pending
+            k += 1.0
+            f = ((k * dphi) - phi0) / (phi1 - phi0)
+            pending = u0 + f * (u1 - u0)
+    elif phi1 < phi0:
+        while k * dphi > phi1:
+            j = int(k) % nh
+            if j < 0:
+                j += nh
+            if pending > surf[j]:
+                surf[j] = pending
+            pending = -np.inf
+            k -= 1.0
+    return k, pending
+
+
+@njit(cache=True, inline="always")
+def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     """Velocity-level solution of the bit–rock law over one step (Moreau-type time stepping).
 
     Arguments: ``law`` from :meth:`BitRockLaw.array`; ``Vf``, ``Wf_`` the bit's axial and angular
     velocities at the end of the step without bit forces; ``a_u = dt/m``, ``a_t = dt/I`` the bit
     node's velocity response to a unit force/torque; ``d`` the depth of cut at the start of the
     step (the cutting forces are smooth in the state and are applied explicitly, like the
-    string's elastic forces); ``stuck`` whether the bit was in torsional stick at the start.
+    string's elastic forces); ``stuck`` whether the bit was in torsional stick at the start;
+    ``backward`` whether it was turning backwards (``Ω < 0``).
 
     The set-valued parts are implicit: the wear-flat force ``W_f ∈ [0, W_fs]`` is chosen from the
     sign of the end-of-step axial velocity (Filippov: ``V = 0`` while the axial balance needs a
-    value inside the interval), and the stick torque from the torsional stick condition.
+    value inside the interval), the stick torque from the stick condition (held while the string
+    torque at the bit ``T_r`` lies in the friction band ``[−T_fs, T_c + T_fs]``), and the direction
+    of rotation from the sign of the end-of-step bit speed: forward (``Ω > 0``) with cutting and
+    wear-flat friction, backward (``Ω < 0``) with the reversed wear-flat friction alone
+    (``T = −½ a γ μ W_f``, ``W = W_f``). With ``d < 0`` the bit is off bottom: no contact.
 
-    Returns ``(V, Ω, W, T, W_f, regime, backward)``: end-of-step velocities, weight and torque on
-    bit, wear-flat normal force, regime code, and 1.0 when the stuck bit is loaded beyond the
-    torque that friction can hold against backward rotation.
+    Returns ``(V, Ω, W, T, W_f, regime)``: end-of-step velocities, weight and torque on bit,
+    wear-flat normal force and regime code.
     """
     K_w = law[1]
     K_t = law[2]
@@ -118,32 +194,69 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck):
     T_fs = law[4]
     arm = law[5]
     if d < 0.0:
-        return Vf, Wf_, 0.0, 0.0, 0.0, 4, 0.0
+        return Vf, Wf_, 0.0, 0.0, 0.0, BOUNCE
     W_c = K_w * d
     T_c = K_t * d
     T_r = Wf_ / a_t  # torque the string brings to a bit held still
     W_r = Vf / a_u  # axial force the string brings to a bit held still
-    if stuck and T_r <= T_c + T_fs:
-        back = 1.0 if T_r < -T_fs else 0.0
-        return 0.0, 0.0, W_r, T_r, W_r - W_c, 3, back
-    # torsional slip: the wear-flat force follows the sign of V
+    if stuck:
+        if T_r <= T_c + T_fs:
+            if T_r >= -T_fs:
+                return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
+            return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)  # turns backwards (Ω < 0)
+    elif backward:
+        V, Om, W, T, wf, regime = _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
+        if Om < 0.0:
+            return V, Om, W, T, wf, regime
+        # it comes to rest: stick inside the friction band (T_r >= −T_fs holds here), or turns
+        # forward at once under a torque above T_c + T_fs
+        if T_r <= T_c + T_fs:
+            return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
+        return _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)
+    V, Om, W, T, wf, regime = _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)
+    if Om > 0.0:
+        return V, Om, W, T, wf, regime
+    # the bit comes to rest: torsional stick (axially held as well), unless the wear-flat friction
+    # cannot hold the string's torque against backward rotation
+    if T_r >= -T_fs:
+        return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
+    return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
+
+
+@njit(cache=True, inline="always")
+def _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r):
+    """Forward rotation: cutting plus wear-flat friction, the wear-flat force following the sign of
+    the end-of-step ``V`` (Filippov at ``V = 0``). Returns ``(V, Ω, W, T, W_f, regime)``."""
     V = Vf - a_u * (W_c + W_fs)
     if V > 0.0:
         wf = W_fs
-        regime = 0
+        regime = SLIP_DOWN
     else:
         V = Vf - a_u * W_c
         if V < 0.0:
             wf = 0.0
-            regime = 2
+            regime = SLIP_UP
         else:
             V = 0.0
             wf = W_r - W_c
-            regime = 1
+            regime = AXIAL_STICK
     T = T_c + arm * wf
-    Om = Wf_ - a_t * T
-    if Om > 0.0:
-        return V, Om, W_c + wf, T, wf, regime, 0.0
-    # the bit comes to rest: torsional stick (axially held as well)
-    back = 1.0 if T_r < -T_fs else 0.0
-    return 0.0, 0.0, W_r, T_r, W_r - W_c, 3, back
+    return V, Wf_ - a_t * T, W_c + wf, T, wf, regime
+
+
+@njit(cache=True, inline="always")
+def _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r):
+    """Backward rotation: no cutting (the cutting faces leave the rock ridge), the wear-flat friction
+    reversed, ``T = −½ a γ μ W_f``, ``W = W_f``, the wear-flat force as in forward slip (Filippov
+    in the axial direction). Returns ``(V, Ω, W, T, W_f, BACKWARD)``."""
+    V = Vf - a_u * W_fs
+    if V > 0.0:
+        wf = W_fs
+    else:
+        V = Vf
+        if V < 0.0:
+            wf = 0.0
+        else:
+            V = 0.0
+            wf = W_r
+    return V, Wf_ + a_t * arm * wf, wf, -arm * wf, wf, BACKWARD

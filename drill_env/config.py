@@ -153,7 +153,10 @@ class NumericsConfig(_Frozen):
 
     dt: float = Field(2e-3, gt=0, le=0.1, description="integration step [s]")
     history_points_per_blade: int = Field(
-        256, ge=8, le=65536, description="bit-depth history samples per blade spacing 2π/n"
+        256, ge=8, le=65536, description="rock-surface grid points per blade spacing 2π/n"
+    )
+    on_bounce: Literal["continue", "stop"] = Field(
+        "continue", description="off bottom (depth of cut < 0): drill on through the flight, or stop the run (the paper)"
     )
     stability_safety: float = Field(
         0.95, gt=0, le=1.0, description="largest allowed dt as a fraction of the critical step"

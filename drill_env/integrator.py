@@ -22,10 +22,14 @@ velocity level (Moreau-type time stepping)::
   (``Ω = V = 0`` to the bit, no chattering, no event location needed). Transitions are located to
   within one step, which makes the scheme first order at the events; the convergence tests bound
   the effect on the limit cycle.
-* The regenerative delay is handled in the bit angle: the bit depth is recorded on a uniform grid
-  of bit angles (``history_points_per_blade`` points per blade spacing, interpolated between steps)
-  in a ring buffer, so the look-up of ``U(Φ − 2π/n)`` is O(1), memory is bounded whatever the
-  delay, and nothing is recorded while the bit is stuck (the delay grows by itself).
+* The regenerative delay is the rock surface under the blades: the bottom-hole depth on a grid of
+  ``history_points_per_blade`` angles over one blade spacing ``2π/n`` (the surface repeats with
+  that period). Each step reads the surface ahead of the blade (O(1), interpolated) and then lets
+  the blades cut the grid points they swept (:func:`drill_env.bit_rock.sweep_surface`). Memory is
+  bounded whatever the delay; nothing is cut while the bit is stuck, off bottom or turning
+  backwards, so lift-off, flight, landing and backward rotation need no special bookkeeping.
+* Off bottom (``d < 0``) the bit flies free (``W = T = 0``) and lands on the surface it left. With
+  ``p[P_STOP_ON_BOUNCE] = 1`` the run stops at the first lift-off instead (the paper's program).
 
 Top boundary: ``imposed`` rotation (the paper: the rig node turns at the set-point) or a
 ``top_drive`` with inertia, a PI speed loop and a four-quadrant torque limit, at every step.
@@ -39,8 +43,8 @@ linearly over each call, so the caller may change them every control interval.
 Layout
 ------
 ``state`` is one float64 vector: axial displacements and velocities, torsional angles and
-velocities, then the scalars indexed by the ``S_*`` constants; ``hist`` is the bit-depth ring
-buffer. :func:`run` advances one system; :func:`run_batch` advances many in parallel.
+velocities, then the scalars indexed by the ``S_*`` constants; ``surf`` is the rock surface
+under the blades (one blade spacing). :func:`run` advances one system; :func:`run_batch` advances many in parallel.
 """
 
 from __future__ import annotations
@@ -50,7 +54,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .bit_rock import BOUNCE, STICK, solve_bit
+from .bit_rock import AXIAL_STICK, BOUNCE, STICK, solve_bit, surface_ahead, sweep_surface
 
 # ---- parameter vector --------------------------------------------------------------------
 P_DT = 0
@@ -59,28 +63,29 @@ P_J_TOP = 2  # top-drive inertia added to node 0 [kg m^2]
 P_KP = 3
 P_KI = 4
 P_TMAX = 5
-P_DPHI = 6  # history grid spacing [rad]
-P_NHIST = 7  # ring-buffer length
+P_DPHI = 6  # rock-surface grid spacing [rad]
+P_NSURF = 7  # rock-surface grid points over one blade spacing
 P_LAW = 8  # 6 bit-rock constants follow (BitRockLaw.array())
 P_TRACK_ENERGY = 14
 P_DRIVE = 15  # top-drive speed loop: 0 plain PI on the set-point, 1 torque feedback through the set-point
 P_FB_GAIN = 16  # torque-feedback gain [rad/s per N m] (speed command lowered by gain × high-passed surface torque)
 P_FB_TAU = 17  # time constant of the low-pass whose residual is the high-passed surface torque [s]
-P_SIZE = 18
+P_STOP_ON_BOUNCE = 18  # 1: stop at the first lift-off (the paper's program), 0: drill on through it
+P_SIZE = 19
 
 # ---- scalars appended to the state -------------------------------------------------------
 S_T = 0  # time [s]
 S_PI_INT = 1  # PI integral of the speed error [rad]
 S_STUCK = 2  # 1 while in torsional stick
 S_REGIME = 3  # regime of the last step
-S_STATUS = 4  # 0 running, 1 bounced
-S_HIST_K = 5  # index of the newest recorded history point (angle = k * dphi)
+S_STATUS = 4  # 0 running, 1 stopped at a bounce (P_STOP_ON_BOUNCE)
+S_SURF_K = 5  # grid point the blades passed last (whole angle k * dphi, not reduced)
 S_W = 6  # weight on bit of the last step [N]
 S_TOB = 7  # torque on bit [N m]
 S_DOC = 8  # depth of cut [m]
 S_WF = 9  # wear-flat normal force [N]
 S_TMOTOR = 10  # motor (or rig reaction) torque [N m]
-S_BACKWARD = 11  # 1 when the last step needed backward rotation
+S_BACKWARD = 11  # 1 when the bit turned backwards (Ω < 0) in the last step
 S_E_RIG = 12  # work of the rig torque on the top node [J]
 S_E_HOOK = 13  # work of the hook load [J]
 S_E_GRAV = 14  # work of gravity [J]
@@ -89,7 +94,8 @@ S_E_BIT = 16  # work done by the string on the rock at the bit [J]
 S_SP_OMEGA = 17  # speed set-point at the end of the last call [rad/s]
 S_SP_HOOK = 18  # hook load at the end of the last call [N]
 S_T_LP = 19  # low-passed surface torque of the torque-feedback drive [N m]
-N_SCALARS = 20
+S_SURF_PENDING = 20  # depth the blades cut at grid point S_SURF_K, final once they leave its cell [m]
+N_SCALARS = 21
 
 # ---- sampled output channels -------------------------------------------------------------
 CHANNELS = (
@@ -109,6 +115,7 @@ CHANNELS = (
     "motor_torque",  # [N m]
     "regime",  # code of drill_env.bit_rock
     "setpoint_omega",  # [rad/s]
+    "off_bottom",  # 1 while the depth of cut is negative (bit bouncing)
 )
 C = {name: i for i, name in enumerate(CHANNELS)}
 N_CHANNELS = len(CHANNELS)
@@ -125,7 +132,7 @@ A_DOC_SUM = 7
 A_V_SUM = 8
 A_TSURF_SUM = 9
 A_TOP_OMEGA_SUM = 10
-A_BACKWARD = 11  # steps needing backward rotation
+A_BACKWARD = 11  # steps ending with the bit turning backwards (Ω < 0)
 A_AXIAL_STICK = 12
 A_OMEGA_SQ = 13
 A_BIT_ENERGY = 14  # ∫ (T Ω + W V) dt  [J]
@@ -138,7 +145,11 @@ A_TOP_OMEGA_MAX = 20
 A_WOB_MIN = 21
 A_WOB_MAX = 22
 A_STICK_ENTRIES = 23
-N_ACC = 24
+A_OFF_BOTTOM = 24  # steps off bottom (d < 0)
+A_LIFTOFFS = 25  # lift-offs (steps that begin a flight)
+A_FLIGHT_MAX = 26  # highest flight above the rock surface, max of −d/n [m]
+A_TOB_MIN = 27  # lowest torque on bit [N m]
+N_ACC = 28
 
 
 def state_size(n_axial: int, n_torsion: int) -> int:
@@ -162,39 +173,41 @@ def reset_acc(acc):
     acc[A_TOP_OMEGA_MAX] = -np.inf
     acc[A_WOB_MIN] = np.inf
     acc[A_WOB_MAX] = -np.inf
+    acc[A_TOB_MIN] = np.inf
 
 
 @njit(cache=True)
-def run(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_steps, ctrl, out, out_every, acc):
+def run(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc):
     """Advance one drilling system by ``n_steps`` steps of ``p[P_DT]``.
 
     ``ctrl = (omega_sp_start, omega_sp_end, hook_start, hook_end)``: the rig speed set-point
     [rad/s] and hook load [N] ramp linearly across the call. ``out`` (rows × ``N_CHANNELS``)
     receives a sample every ``out_every`` steps (none if ``out_every <= 0``). ``acc`` accumulates
-    the call's statistics. Returns the number of steps taken (fewer than asked if the bit bounced).
+    the call's statistics; ``surf`` is the rock surface under the blades. Returns the number of
+    steps taken (fewer than asked only if the bit lifted off with ``p[P_STOP_ON_BOUNCE] = 1``).
     """
-    return _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_steps, ctrl, out, out_every, acc)
+    return _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc)
 
 
 @njit(cache=True, parallel=True)
-def run_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_steps, ctrl, out, out_every, acc, taken, active):
+def run_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc, taken, active):
     """Advance ``N`` systems of the same mesh in parallel (one ``prange`` iteration per system).
 
     Per-system arrays gain a leading axis of length ``N``: ``p`` (N, P_SIZE), ``law`` (N, 6),
-    ``state``, ``hist``, ``ctrl`` (N, 4), ``out`` (N, rows, N_CHANNELS), ``acc`` (N, N_ACC); the
+    ``state``, ``surf``, ``ctrl`` (N, 4), ``out`` (N, rows, N_CHANNELS), ``acc`` (N, N_ACC); the
     model arrays are shared. Systems with ``active[i] == 0`` are skipped. ``taken[i]`` receives
     the steps taken. Each system runs exactly the floating-point operations of :func:`run`.
     """
     n = state.shape[0]
     for i in prange(n):
         if active[i] != 0:
-            taken[i] = _run_one(p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], hist[i], n_steps, ctrl[i], out[i], out_every, acc[i])
+            taken[i] = _run_one(p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], surf[i], n_steps, ctrl[i], out[i], out_every, acc[i])
         else:
             taken[i] = 0
 
 
 @njit(cache=True)
-def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_steps, ctrl, out, out_every, acc):
+def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc):
     """Body of :func:`run` (shared with :func:`run_batch`)."""
     dt = p[P_DT]
     na = ma.size
@@ -210,7 +223,7 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
     ki = p[P_KI]
     tmax = p[P_TMAX]
     dphi = p[P_DPHI]
-    nh = int(p[P_NHIST])
+    stop_on_bounce = p[P_STOP_ON_BOUNCE] > 0.0
     track = p[P_TRACK_ENERGY] > 0.0
     drive = int(p[P_DRIVE])
     fb_gain = p[P_FB_GAIN]
@@ -311,24 +324,14 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
         Vf = va[ib]
         Wf_ = wt[jb]
         # ---------------- bit–rock law -------------------------------------------------------
-        # depth of cut at the start of the step: n [U − U_hist(Φ − 2π/n)], O(1) ring look-up
+        # depth of cut at the start of the step: n [U − s(Φ mod 2π/n)], O(1) look-up of the surface
         stuck = sc[S_STUCK] > 0.0
         phi_b = pt[jb]
         u_b = ua[ib]
-        k_new = sc[S_HIST_K]
-        phi_l = (phi_b - blade) / dphi
-        kc = math.floor(phi_l)
-        if kc > k_new - 1.0:
-            kc = k_new - 1.0
-        if kc < k_new - nh + 1.0:
-            kc = k_new - nh + 1.0
-        ki0 = int(kc)
-        u0 = hist[ki0 % nh]
-        u_del = u0 + (phi_l - kc) * (hist[(ki0 + 1) % nh] - u0)
-        d = nb * (u_b - u_del)
-        res_V, res_W, W, T, wflat, regime, back = solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck)
-        if regime == BOUNCE:
-            # keep the last consistent state: undo this step's free velocities
+        d = nb * (u_b - surface_ahead(surf, dphi, blade, phi_b))
+        res_V, res_W, W, T, wflat, regime = solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, w_old_bit < 0.0)
+        if regime == BOUNCE and stop_on_bounce:
+            # the paper's program stops here: keep the last consistent state (undo the free velocities)
             for i in range(na):
                 va[i] -= ia[i] * fa_loc[i]
             for i in range(1, nt):
@@ -347,15 +350,10 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
         p_top_old = pt[0]
         for i in range(nt):
             pt[i] += dt * wt[i]
-        # ---------------- history on the bit-angle grid ----------------------------------------
-        phi_new = pt[jb]
-        u_new = ua[ib]
-        if phi_new > phi_b:
-            while (k_new + 1.0) * dphi <= phi_new:
-                k_new += 1.0
-                f = ((k_new * dphi) - phi_b) / (phi_new - phi_b)
-                hist[int(k_new) % nh] = u_b + f * (u_new - u_b)
-            sc[S_HIST_K] = k_new
+        # ---------------- the blades cut the rock surface ---------------------------------------
+        k_s, pend = sweep_surface(surf, dphi, sc[S_SURF_K], sc[S_SURF_PENDING], phi_b, pt[jb], u_b, ua[ib])
+        sc[S_SURF_K] = k_s
+        sc[S_SURF_PENDING] = pend
         # ---------------- bookkeeping ---------------------------------------------------------
         if track:
             sc[S_E_DAMP] += dt * e_damp
@@ -370,6 +368,12 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
             sc[S_E_BIT] += W * (ua[ib] - u_b) + T * (pt[jb] - phi_b)
         if regime == STICK and not stuck:
             acc[A_STICK_ENTRIES] += 1.0
+        if regime == BOUNCE:
+            acc[A_OFF_BOTTOM] += 1.0
+            if sc[S_REGIME] != BOUNCE:
+                acc[A_LIFTOFFS] += 1.0
+            if -d / nb > acc[A_FLIGHT_MAX]:
+                acc[A_FLIGHT_MAX] = -d / nb
         sc[S_STUCK] = 1.0 if regime == STICK else 0.0
         sc[S_REGIME] = regime
         sc[S_W] = W
@@ -377,10 +381,11 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
         sc[S_DOC] = d
         sc[S_WF] = wflat
         sc[S_TMOTOR] = t_mot
+        om_bit = wt[jb]
+        back = 1.0 if om_bit < 0.0 else 0.0
         sc[S_BACKWARD] = back
         sc[S_T] += dt
         steps += 1
-        om_bit = wt[jb]
         acc[A_STEPS] += 1.0
         acc[A_OMEGA_SUM] += om_bit
         acc[A_OMEGA_SQ] += om_bit * om_bit
@@ -390,11 +395,13 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
             acc[A_OMEGA_MAX] = om_bit
         if regime == STICK:
             acc[A_STUCK] += 1.0
-        if regime == 1:
+        if regime == AXIAL_STICK:
             acc[A_AXIAL_STICK] += 1.0
         acc[A_BACKWARD] += back
         acc[A_WOB_SUM] += W
         acc[A_TOB_SUM] += T
+        if T < acc[A_TOB_MIN]:
+            acc[A_TOB_MIN] = T
         acc[A_DOC_SUM] += d
         acc[A_V_SUM] += va[ib]
         acc[A_TSURF_SUM] += t_surf
@@ -431,6 +438,7 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n_st
             o[13] = t_mot
             o[14] = regime
             o[15] = om_sp
+            o[16] = 1.0 if regime == BOUNCE else 0.0
             row += 1
     sc[S_SP_OMEGA] = ctrl[1]
     sc[S_SP_HOOK] = ctrl[3]

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-__all__ = ["stick_slip_index", "dominant_frequency", "onset_time", "series_metrics", "WINDOW_S"]
+__all__ = ["stick_slip_index", "dominant_frequency", "onset_time", "series_metrics", "off_bottom_metrics", "WINDOW_S"]
 
 WINDOW_S = 20.0  # window of the stick-slip index [s]
 
@@ -65,12 +65,15 @@ def onset_time(t: np.ndarray, stuck: np.ndarray) -> float | None:
     return float(t[idx[0]]) if idx.size else None
 
 
-def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: float, t_from: float = 0.0) -> dict:
+def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: float, t_from: float = 0.0,
+                   off_bottom=None) -> dict:
     """Metrics of a sampled run from ``t_from`` on.
 
     Keys: ``stick_slip_index``, ``stuck_fraction``, ``rop_m_per_h`` (mean rate of penetration),
     ``mse_mpa`` (mechanical specific energy: bit work per drilled volume), ``dominant_frequency_hz``
-    (of bit speed), ``omega_min``, ``omega_max``, ``omega_mean`` [rad/s], ``onset_s``.
+    (of bit speed), ``omega_min``, ``omega_max``, ``omega_mean`` [rad/s], ``onset_s``,
+    ``backward_fraction`` (of the samples with bit speed < 0) and, when the 1/0 series
+    ``off_bottom`` is given, ``off_bottom_fraction`` and ``liftoffs`` (0 → 1 transitions).
     """
     t = np.asarray(t)
     m = t >= t_from
@@ -92,4 +95,15 @@ def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: flo
         "omega_max": float(om.max()),
         "omega_mean": float(om.mean()),
         "onset_s": onset_time(t, stuck),
+        "backward_fraction": float(np.mean(om < 0.0)),
+        **({} if off_bottom is None else off_bottom_metrics(np.asarray(off_bottom)[m])),
     }
+
+
+def off_bottom_metrics(off_bottom) -> dict:
+    """``off_bottom_fraction`` (share of the samples off bottom) and ``liftoffs`` (0 → 1 transitions,
+    a series that starts off bottom counting one) of a 1/0 off-bottom series."""
+    ob = np.asarray(off_bottom) > 0.5
+    if ob.size == 0:
+        return {"off_bottom_fraction": 0.0, "liftoffs": 0}
+    return {"off_bottom_fraction": float(ob.mean()), "liftoffs": int(ob[0]) + int(np.count_nonzero(ob[1:] & ~ob[:-1]))}

@@ -14,9 +14,13 @@ Command line::
 
 The run starts in steady drilling at the given weight-on-bit and rotary speed with an angular
 perturbation shaped like the first torsional mode (``--perturbation``, radians of bit rotation;
-default 0.01 rad) and holds the controls constant (hook load from the string weight). A run
-during which the bit bounces (depth of cut < 0: the model's validity ends there, as in the paper)
-stops early; the result says so and keeps every sample computed until then.
+default 0.01 rad) and holds the controls constant (hook load from the string weight). The bit
+drills on through bit bouncing (off bottom while the depth of cut is negative: it flies and lands
+on the rock surface it left) and backward rotation; ``on_bounce="stop"`` (``--on-bounce stop``,
+configuration key ``numerics.on_bounce``) stops the run at the first lift-off instead, as the
+paper's program did, keeping every sample computed until then. The result's ``summary`` reports
+the time off bottom, the lift-offs, the highest flight, the time turning backwards and the lowest
+bit speed over the whole run.
 """
 
 from __future__ import annotations
@@ -56,6 +60,8 @@ UNITS = {
     "bit_depth": "m",
     "stuck": "1 while the bit is in torsional stick",
     "regime": "drill_env.bit_rock regime code",
+    "off_bottom": "1 while the bit is off bottom (depth of cut < 0)",
+    "backward": "1 while the bit turns backwards (bit speed < 0)",
 }
 
 
@@ -64,10 +70,11 @@ class SimulationResult:
     """Sampled time series of one run (see ``UNITS`` for the arrays) and how it ended."""
 
     series: dict[str, np.ndarray]
-    status: str  # "ok" or "bounced"
+    status: str  # "ok", or "bounced" when on_bounce="stop" stopped the run at a lift-off
     end_time: float
     meta: dict = field(default_factory=dict)
     energy: dict = field(default_factory=dict)
+    summary: dict = field(default_factory=dict)  # whole-run figures counted at every step (see simulate)
 
     def __getattr__(self, name):
         series = self.__dict__.get("series", {})
@@ -77,6 +84,7 @@ class SimulationResult:
 
     @property
     def bounced(self) -> bool:
+        """True when the run stopped at a lift-off (``on_bounce="stop"``)."""
         return self.status == "bounced"
 
     def metrics(self, t_from: float = 0.0) -> dict:
@@ -84,7 +92,7 @@ class SimulationResult:
         s = self.series
         out = series_metrics(
             s["t"], rpm_to_rad(s["bit_rpm"]), s["stuck"], s["bit_depth"], s["tob"], s["wob"], s["bit_velocity"],
-            math.pi * self.meta["bit_radius"] ** 2, t_from,
+            math.pi * self.meta["bit_radius"] ** 2, t_from, off_bottom=s.get("off_bottom"),
         )
         out["status"] = self.status
         return out
@@ -98,6 +106,7 @@ class SimulationResult:
             end_time=np.array(self.end_time),
             bounced=np.array(self.bounced),
             meta=np.array(json.dumps(self.meta)),
+            summary=np.array(json.dumps(self.summary)),
             units=np.array(json.dumps(UNITS)),
         )
 
@@ -105,7 +114,8 @@ class SimulationResult:
     def load(cls, path: str | Path) -> "SimulationResult":
         with np.load(path, allow_pickle=False) as z:
             series = {k: z[k] for k in UNITS if k in z}
-            return cls(series, str(z["status"]), float(z["end_time"]), json.loads(str(z["meta"])))
+            summary = json.loads(str(z["summary"])) if "summary" in z else {}
+            return cls(series, str(z["status"]), float(z["end_time"]), json.loads(str(z["meta"])), summary=summary)
 
     def plot(self, path: str | Path | None = None, t_from: float | None = None):
         """Bit speed, bit axial velocity and depth of cut over time, each with its spectrogram
@@ -126,6 +136,7 @@ def simulate(
     perturbation: float = DEFAULT_PERTURBATION,
     progress: bool = False,
     track_energy: bool = False,
+    on_bounce: str | None = None,
 ) -> SimulationResult:
     """Run the drillstring at constant controls and return the sampled time series.
 
@@ -142,6 +153,13 @@ def simulate(
     perturbation: amplitude of the initial first-mode angular perturbation [rad at the bit].
     progress: show a progress bar.
     track_energy: also accumulate the energy balance (``result.energy``).
+    on_bounce: ``"continue"`` (drill on through lift-offs) or ``"stop"`` (stop at the first, as the
+        paper); default ``config.numerics.on_bounce``.
+
+    ``result.summary`` holds figures over the whole run counted at every integration step:
+    ``off_bottom_fraction``, ``liftoffs``, ``max_flight_m`` (highest flight above the rock surface),
+    ``backward_fraction`` (time turning backwards), ``min_bit_rpm``, ``stuck_fraction``,
+    ``min_tob`` [N m].
     """
     cfg = config if isinstance(config, DrillConfig) else load_config(config)
     overrides = {}
@@ -153,6 +171,8 @@ def simulate(
         overrides["numerics.dt"] = float(dt)
     if model is not None:
         overrides["model"] = model
+    if on_bounce is not None:
+        overrides["numerics.on_bounce"] = on_bounce
     if overrides:
         cfg = cfg.replace(**overrides)
     if not (duration > 0 and math.isfinite(duration)):
@@ -190,7 +210,7 @@ def simulate(
         done += taken
         if bar is not None:
             bar.update(taken * dt)
-        if sys_.bounced:
+        if sys_.stopped:
             break
     if bar is not None:
         bar.close()
@@ -212,8 +232,21 @@ def simulate(
         "bit_depth": out[:, c["bit_depth"]],
         "stuck": out[:, c["stuck"]].astype(np.int8),
         "regime": out[:, c["regime"]].astype(np.int8),
+        "off_bottom": out[:, c["off_bottom"]].astype(np.int8),
+        "backward": (out[:, c["bit_omega"]] < 0.0).astype(np.int8),
     }
-    status = "bounced" if sys_.bounced else "ok"
+    status = "bounced" if sys_.stopped else "ok"
+    acc = sys_.acc
+    steps = max(acc[ig.A_STEPS], 1.0)
+    summary = {
+        "off_bottom_fraction": float(acc[ig.A_OFF_BOTTOM] / steps),
+        "liftoffs": int(acc[ig.A_LIFTOFFS]),
+        "max_flight_m": float(acc[ig.A_FLIGHT_MAX]),
+        "backward_fraction": float(acc[ig.A_BACKWARD] / steps),
+        "min_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MIN])) if acc[ig.A_STEPS] > 0 else float("nan"),
+        "stuck_fraction": float(acc[ig.A_STUCK] / steps),
+        "min_tob": float(acc[ig.A_TOB_MIN]) if acc[ig.A_STEPS] > 0 else float("nan"),
+    }
     meta = {
         "model": cfg.model,
         "wob_kn": cfg.operation.wob_kn,
@@ -222,6 +255,7 @@ def simulate(
         "dt": dt,
         "sample_dt": sample_dt,
         "perturbation_rad": perturbation,
+        "on_bounce": cfg.numerics.on_bounce,
         "bit_radius": cfg.bit.radius,
         "steady": {"tob": st.tob, "depth_of_cut": st.depth_of_cut, "rop_m_per_h": st.rop * 3600, "hook_load": st.hook_load},
         "config": cfg.to_dict(),
@@ -240,7 +274,7 @@ def simulate(
             "strain_change": e1["strain"] - e0["strain"],
             "gravity_change": e1["gravity"] - e0["gravity"],
         }
-    return SimulationResult(series, status, sys_.time, meta, energy)
+    return SimulationResult(series, status, sys_.time, meta, energy, summary)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -257,6 +291,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--sample-dt", type=float, default=0.01, help="output sampling interval [s], a multiple of dt")
     p.add_argument("--model", choices=["fe", "lumped"], default=None, help="finite-element or lumped 2-DOF model")
     p.add_argument("--perturbation", type=float, default=DEFAULT_PERTURBATION, help="initial first-torsional-mode perturbation [rad of bit rotation]")
+    p.add_argument("--on-bounce", choices=["continue", "stop"], default=None,
+                   help="bit off bottom (depth of cut < 0): drill on through the flight, or stop the run there as the paper did "
+                        "(default: numerics.on_bounce of the config, 'continue')")
     p.add_argument("--out", default="run.npz", help="output .npz file")
     p.add_argument("--plot", default=None, help="also draw the time traces and spectrograms to this image")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -268,7 +305,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         res = simulate(
             args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
-            args.perturbation, progress=not args.no_progress,
+            args.perturbation, progress=not args.no_progress, on_bounce=args.on_bounce,
         )
     except (ConfigError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -277,8 +314,14 @@ def main(argv: list[str] | None = None) -> int:
     m = res.metrics(t_from=min(res.end_time / 2, max(0.0, res.end_time - 200.0)))
     if res.bounced:
         print(f"warning: the bit bounced (depth of cut < 0) at t = {res.end_time:.3f} s; the run stopped there "
-              f"and {args.out} holds the samples up to that time", file=sys.stderr)
+              f"(--on-bounce stop) and {args.out} holds the samples up to that time", file=sys.stderr)
     print(f"wrote {args.out}: {res.series['t'].size} samples, status {res.status}, end {res.end_time:.2f} s")
+    sm = res.summary
+    print(
+        f"whole run: off bottom {100 * sm['off_bottom_fraction']:.2f}% of the time ({sm['liftoffs']} lift-offs, "
+        f"highest flight {1e3 * sm['max_flight_m']:.3f} mm), turning backwards {100 * sm['backward_fraction']:.2f}% "
+        f"(lowest bit speed {sm['min_bit_rpm']:.1f} rpm), stuck {100 * sm['stuck_fraction']:.1f}%"
+    )
     if m:
         onset = m["onset_s"]
         print(

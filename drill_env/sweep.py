@@ -27,24 +27,29 @@ values from ``START`` to ``STOP``, both included, ``START < STOP``; ``N = 1`` ne
 ``imposed,top_drive``) or a single value. Integer fields accept only whole values.
 
 Metrics (one definition for the project: :meth:`SimulationResult.metrics`) are computed over the
-second half of what was simulated, ``t_from = 0.5 × end time`` (the whole duration for a run that
-ended normally, the time of the bounce for one that bounced): ``stick_slip_index`` (mean over 20 s
-windows of (max − min)/(2 mean) of bit speed), ``stuck_fraction`` (fraction of samples in
-torsional stick), ``rop_m_per_h`` (mean rate of penetration), ``mse_mpa``,
-``dominant_frequency_hz`` and ``bit_rpm_min/max/mean``. ``onset_s`` is the time of the first
+second half of what was simulated, ``t_from = 0.5 × end time`` (the whole duration, or the time
+of the bounce for a run stopped there with ``numerics.on_bounce: stop``): ``stick_slip_index``
+(mean over 20 s windows of (max − min)/(2 mean) of bit speed), ``stuck_fraction`` (fraction of
+samples in torsional stick), ``off_bottom_fraction`` (of samples off bottom: bit bouncing),
+``liftoffs``, ``backward_fraction`` (of samples turning backwards), ``rop_m_per_h`` (mean rate of
+penetration), ``mse_mpa``, ``dominant_frequency_hz`` and ``bit_rpm_min/max/mean``. ``onset_s`` is the time of the first
 torsional stick over the whole run (``null`` if none; the ``onset_time`` map shows ``duration``
 for those cells). Non-finite values are written as ``null``.
 
-Cell status: ``"ok"``; ``"bounced"`` (the bit left the rock, depth of cut < 0: the run stopped
-there, as in the paper, and the metrics are those of what was simulated); ``"invalid"`` (the
+Cell status: ``"ok"`` (a cell whose bit bounces is drilled through its bounces and measured like
+any other); ``"bounced"`` (only with ``--param numerics.on_bounce=stop`` or a configuration that
+says so: the bit left the rock, depth of cut < 0, and the run stopped there, as in the paper; the
+metrics are those of what was simulated); ``"invalid"`` (the
 cell's configuration is rejected by validation, e.g. a weight-on-bit not above the wear-flat
 threshold ``W_fs = a ℓ σ`` (7.776 kN in the paper case): not run, ``error`` says why; a sweep in
 which every cell is invalid, or any cell with ``--strict``, is an error before anything runs);
 ``"error"`` (an unexpected failure while running: recorded, and retried when the sweep resumes).
 
-Stick-slip boundary (the contour on the map): the 0.5 level of the indicator that is 1 for a cell
-whose bit sticks torsionally in the second half of the run (``stuck_fraction > 0``) or bounced,
-and 0 otherwise (:func:`stick_slip_indicator`).
+Stick-slip boundary (the dashed contour on the map): the 0.5 level of the indicator that is 1 for
+a cell whose bit sticks torsionally or leaves the rock in the second half of the run
+(``stuck_fraction > 0`` or ``off_bottom_fraction > 0``), and 0 otherwise
+(:func:`stick_slip_indicator`). The bouncing region is drawn as contours of the time off bottom
+(0.1 %, 1 % and 10 % of the second half, :data:`OFF_BOTTOM_LEVELS`).
 
 Resume: each finished cell is appended (one JSON object a line) to the checkpoint
 ``OUT.partial.jsonl``, whose first line holds the settings. A restarted sweep reads the
@@ -126,17 +131,24 @@ METRICS = {
     "stuck_fraction": "stuck_fraction",
     "rop": "rop_m_per_h",
     "onset_time": "onset_s",
+    "off_bottom": "off_bottom_fraction",
+    "backward": "backward_fraction",
 }
 METRIC_LABELS = {
     "stick_slip_index": "stick-slip index (max − min)/(2 mean) of bit speed [-]",
     "stuck_fraction": "fraction of time in torsional stick [-]",
     "rop": "rate of penetration [m/h]",
     "onset_time": "first torsional stick [s] (none: duration)",
+    "off_bottom": "fraction of time off bottom (bit bouncing) [-]",
+    "backward": "fraction of time turning backwards [-]",
 }
 CELL_KEYS = (
     "stick_slip_index", "stuck_fraction", "rop_m_per_h", "onset_s", "mse_mpa",
     "dominant_frequency_hz", "bit_rpm_min", "bit_rpm_max", "bit_rpm_mean",
+    "off_bottom_fraction", "liftoffs", "backward_fraction",
 )
+# time off bottom [fraction] at which the map draws the contours of the bouncing region
+OFF_BOTTOM_LEVELS = (0.001, 0.01, 0.1)
 DONE_STATUSES = ("ok", "bounced")  # what a resumed sweep keeps ("error" cells are retried)
 BOUNCED_COLOR = "#f4a582"  # bounced cells on the map
 
@@ -461,6 +473,9 @@ def run_cell(task: Mapping[str, Any]) -> dict:
         bit_rpm_min=_finite(_rpm(m.get("omega_min"))),
         bit_rpm_max=_finite(_rpm(m.get("omega_max"))),
         bit_rpm_mean=_finite(_rpm(m.get("omega_mean"))),
+        off_bottom_fraction=_finite(m.get("off_bottom_fraction")),
+        liftoffs=None if m.get("liftoffs") is None else int(m["liftoffs"]),
+        backward_fraction=_finite(m.get("backward_fraction")),
         end_s=float(res.end_time),
         t_from_s=t_from,
         error=None,
@@ -777,7 +792,7 @@ def _settings(base: DrillConfig, axes: list[Axis], duration, perturbation, sampl
         "controller": controller,
         "controller_options": dict(options or {}),
         "metrics_window": f"t_from = {T_FROM_FRACTION} x end time (second half of what was simulated)",
-        "boundary": "stuck_fraction > 0 or bounced",
+        "boundary": "stuck_fraction > 0 or off_bottom_fraction > 0 (second half)",
         "axes": [{"path": a.path, "name": a.name, "values": list(a.values)} for a in axes],
         "config": base.to_dict(),
     }
@@ -983,14 +998,25 @@ def _status_counts(cells: Iterable[dict]) -> dict:
 
 # ============================================================================ maps
 def stick_slip_indicator(cell: Mapping) -> float:
-    """1 if the cell sticks torsionally in the second half of its run (``stuck_fraction > 0``) or
-    bounced, 0 if it does neither, NaN if it was not computed (invalid/error)."""
+    """1 if the cell sticks torsionally or leaves the rock in the second half of its run
+    (``stuck_fraction > 0`` or ``off_bottom_fraction > 0``) or stopped at a bounce
+    (``on_bounce: stop``), 0 if it does neither, NaN if it was not computed (invalid/error)."""
     st = cell.get("status")
     if st == "bounced":
         return 1.0
     if st != "ok" or cell.get("stuck_fraction") is None:
         return float("nan")
-    return 1.0 if cell["stuck_fraction"] > 0 else 0.0
+    return 1.0 if cell["stuck_fraction"] > 0 or (cell.get("off_bottom_fraction") or 0.0) > 0 else 0.0
+
+
+def off_bottom_value(cell: Mapping) -> float:
+    """The cell's fraction of time off bottom over the second half (1 for a run stopped at a bounce,
+    NaN if not computed)."""
+    st = cell.get("status")
+    if st == "bounced":
+        return 1.0
+    v = cell.get("off_bottom_fraction")
+    return float("nan") if st != "ok" or v is None else float(v)
 
 
 def _metric_value(cell: Mapping, metric: str, duration: float) -> float:
@@ -1094,12 +1120,14 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
         xv, yv = np.array(ax_x.values, float), np.array(ax_y.values, float)
         Z = np.full((yv.size, xv.size), np.nan)
         S = np.full((yv.size, xv.size), np.nan)
+        OB = np.full((yv.size, xv.size), np.nan)
         st = np.full((yv.size, xv.size), "", dtype=object)
         for c in cells:
             i = pos[0][c["params"][ax_x.path]]
             j = pos[1][c["params"][ax_y.path]]
             Z[j, i] = _metric_value(c, metric, dur)
             S[j, i] = stick_slip_indicator(c)
+            OB[j, i] = off_bottom_value(c)
             st[j, i] = c["status"]
         xe, ye = _edges(xv), _edges(yv)
         finite = Z[np.isfinite(Z)]
@@ -1110,6 +1138,8 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
             kw.update(vmin=0.0, vmax=max(0.05, float(finite.max()) if finite.size else 1.0))
         elif metric == "onset_time":
             kw.update(vmin=0.0, vmax=dur, cmap="viridis_r")
+        elif metric in ("off_bottom", "backward"):
+            kw.update(vmin=0.0, vmax=max(0.01, float(finite.max()) if finite.size else 1.0), cmap="magma")
         im = ax.pcolormesh(xe, ye, np.ma.masked_invalid(Z), **kw)
         ax.set_facecolor("0.75")  # invalid / error cells
         fig.colorbar(im, ax=ax, label=METRIC_LABELS[metric])
@@ -1119,17 +1149,29 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
             ax.contour(xv, yv, np.ma.masked_invalid(S), levels=[0.5], colors="k", linewidths=0.8, linestyles="--")
             handles.append(Line2D([], [], color="k", lw=0.8, ls="--", label="boundary of the stick-slip-free region",
                                   path_effects=[patheffects.withStroke(linewidth=3.0, foreground="0.85")]))
-        # mark the cells' class: hatch = bounced (its metrics cover only the run until the bounce,
-        # so the colour would mislead: a fixed colour instead), dot = torsional stick-slip
+        # the bouncing region: contours of the time off bottom (second half of each run)
+        obf = np.where(np.isfinite(OB), OB, 0.0)
+        if xv.size >= 2 and yv.size >= 2 and np.nanmax(obf) > OFF_BOTTOM_LEVELS[0]:
+            levels = [lv for lv in OFF_BOTTOM_LEVELS if lv < np.nanmax(obf)]
+            cs = ax.contour(xv, yv, np.ma.masked_invalid(OB), levels=levels, colors=BOUNCED_COLOR, linewidths=[2.4, 1.6, 1.0][: len(levels)])
+            ax.clabel(cs, fmt=lambda v: f"{100 * v:g} %", fontsize=7, colors=BOUNCED_COLOR)
+            handles.append(Line2D([], [], color=BOUNCED_COLOR, lw=2.0, label="time off bottom (bit bouncing): 0.1 / 1 / 10 % contours"))
+        # mark the cells' class: hatch = stopped at a bounce (on_bounce: stop; its metrics cover
+        # only the run until then, so the colour would mislead: a fixed colour instead), cross = the
+        # bit left the rock in the second half, dot = torsional stick in the second half
         for j in range(yv.size):
             for i in range(xv.size):
                 w, h = xe[i + 1] - xe[i], ye[j + 1] - ye[j]
                 if st[j, i] == "bounced":
                     ax.add_patch(Rectangle((xe[i], ye[j]), w, h, facecolor=BOUNCED_COLOR, hatch="///", edgecolor="0.45", lw=0))
+                elif OB[j, i] > 0:
+                    ax.plot(xv[i], yv[j], "x", color=BOUNCED_COLOR, ms=3.5, mew=1.0)
                 elif S[j, i] == 1:
                     ax.plot(xv[i], yv[j], ".", color="white", ms=3)
         if (st == "bounced").any():
-            handles.append(Patch(facecolor=BOUNCED_COLOR, hatch="///", edgecolor="0.45", label="bit bounced: run stopped (MODEL.md §4)"))
+            handles.append(Patch(facecolor=BOUNCED_COLOR, hatch="///", edgecolor="0.45", label="bit bounced: run stopped (on_bounce: stop)"))
+        if (obf > 0).any():
+            handles.append(Line2D([], [], ls="", marker="x", color=BOUNCED_COLOR, label="bit off bottom in the 2nd half"))
         if (S == 1).any():
             handles.append(Line2D([], [], ls="", marker=".", color="0.2", label="torsional stick in the 2nd half"))
         if np.isin(st, ["invalid", "error"]).any():
@@ -1170,10 +1212,11 @@ def _parser() -> argparse.ArgumentParser:
         epilog=(
             "Metrics are taken over the second half of what was simulated (t_from = 0.5 x end time); "
             "onset_s is the first torsional stick over the whole run (null if none; the onset_time map "
-            "shows the duration there). Status: ok | bounced (the bit left the rock; the run stopped and "
-            "its metrics cover what was simulated) | invalid (configuration rejected, e.g. weight-on-bit "
+            "shows the duration there). Status: ok (bouncing cells are drilled through and measured: "
+            "off_bottom_fraction, liftoffs) | bounced (only with --param numerics.on_bounce=stop: the run stopped at the "
+            "first lift-off and its metrics cover what was simulated) | invalid (configuration rejected, e.g. weight-on-bit "
             "not above W_fs = a l sigma = 7.776 kN in the paper case; not run) | error (retried on "
-            "resume). Map boundary: the 0.5 contour of [stuck_fraction > 0 or bounced]. Resume: rerun "
+            "resume). Map: dashed, the 0.5 contour of [stuck_fraction > 0 or off_bottom_fraction > 0]; orange, the time off bottom (0.1/1/10 %%). Resume: rerun "
             "the same command; finished cells are kept in OUT.partial.jsonl (and OUT) and skipped if the "
             "settings match. Controllers: " + ctrl + "."
         ),

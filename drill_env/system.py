@@ -1,4 +1,4 @@
-"""A drilling system you can step: model arrays + state + bit-depth history, and the kernels.
+"""A drilling system you can step: model arrays + state + rock surface under the blades, and the kernels.
 
 :class:`DrillSystem` is the one object the simulation API, the Gymnasium environment and the
 sweeps use. It holds only NumPy arrays and the (immutable) configuration, so it pickles and copies.
@@ -85,9 +85,8 @@ class DrillSystem:
             kp = ki = 0.0
         self.kp, self.ki = kp, ki
         nb = cfg.bit.blades
-        self.hist_points = cfg.numerics.history_points_per_blade
-        self.dphi = (2 * math.pi / nb) / self.hist_points
-        self.nhist = self.hist_points + 4
+        self.surface_points = cfg.numerics.history_points_per_blade
+        self.dphi = (2 * math.pi / nb) / self.surface_points
         p = np.zeros(ig.P_SIZE)
         p[ig.P_DT] = self.dt
         p[ig.P_TOP_MODE] = 1.0 if top.mode == "top_drive" else 0.0
@@ -96,13 +95,14 @@ class DrillSystem:
         p[ig.P_KI] = ki
         p[ig.P_TMAX] = top.torque_limit
         p[ig.P_DPHI] = self.dphi
-        p[ig.P_NHIST] = self.nhist
+        p[ig.P_NSURF] = self.surface_points
+        p[ig.P_STOP_ON_BOUNCE] = 1.0 if cfg.numerics.on_bounce == "stop" else 0.0
         p[ig.P_TRACK_ENERGY] = 1.0 if track_energy else 0.0
         self.p = p
         self.law_arr = self.law.array()
         self.arrays = (ax.mass, ax.k, ax.c, ax.drag, ax.force, to.mass, to.k, to.c, to.drag, to.force)
         self.state = np.zeros(ig.state_size(self.na, self.nt))
-        self.hist = np.zeros(self.nhist)
+        self.surface = np.zeros(self.surface_points)  # rock surface depth over one blade spacing [m]
         self.acc = ig.new_acc()
         self.steady: SteadyState | None = None
         self.mode_shape = first_torsional_mode(self.model)
@@ -122,7 +122,8 @@ class DrillSystem:
         return float(self.scalars[ig.S_T])
 
     @property
-    def bounced(self) -> bool:
+    def stopped(self) -> bool:
+        """True once a run with ``numerics.on_bounce = "stop"`` has stopped at a lift-off."""
         return bool(self.scalars[ig.S_STATUS] > 0)
 
     # ------------------------------------------------------------------ initial state
@@ -130,8 +131,8 @@ class DrillSystem:
         """Steady drilling at ``wob`` [N], ``omega`` [rad/s] with a consistent past, plus an angular
         perturbation shaped like the first torsional mode, ``perturbation`` [rad] at the bit.
 
-        The bit-depth history is that of steady drilling ending at the (perturbed) bit angle, so
-        the depth of cut starts at ``d_0``.
+        The rock surface is the one steady drilling leaves ahead of the blades at the (perturbed)
+        bit angle, so the depth of cut starts at ``d_0``.
         """
         st = steady_state(self.model, wob, omega)
         self.steady = st
@@ -146,10 +147,14 @@ class DrillSystem:
         sc[:] = 0.0
         phi_b, u_b = v.pt[-1], v.ua[-1]
         k = math.floor(phi_b / self.dphi)
-        sc[ig.S_HIST_K] = k
+        n = self.surface_points
         slope = st.rop / omega  # dU/dΦ of steady drilling
-        ks = np.arange(k - self.nhist + 1, k + 1)
-        self.hist[ks % self.nhist] = u_b + (ks * self.dphi - phi_b) * slope
+        # grid point j (whole angle j dphi) holds the depth the blade reached there one blade
+        # spacing ago; the blade has just passed grid point k, its cut there is still pending
+        ks = np.arange(k - n, k)
+        self.surface[ks % n] = u_b + (ks * self.dphi - phi_b) * slope
+        sc[ig.S_SURF_K] = k
+        sc[ig.S_SURF_PENDING] = u_b + (k * self.dphi - phi_b) * slope
         sc[ig.S_W], sc[ig.S_TOB], sc[ig.S_DOC] = wob, st.tob, st.depth_of_cut
         sc[ig.S_WF] = self.law.W_fs
         sc[ig.S_SP_OMEGA] = omega
@@ -205,7 +210,7 @@ class DrillSystem:
         """Integrate ``n_steps`` steps with the rig speed set-point ``omega_sp`` [rad/s] and hook
         load ``hook`` [N] (ramped from the ``*_start`` values, default: the previous set-points).
         Samples go to ``out`` every ``out_every`` steps; :attr:`acc` holds the interval's
-        statistics. Returns the steps taken (fewer if the bit bounced)."""
+        statistics. Returns the steps taken (fewer only if the run stopped at a lift-off)."""
         sc = self.scalars
         ctrl = np.array(
             [
@@ -220,7 +225,7 @@ class DrillSystem:
             out_every = 0
         if reset_stats:
             ig.reset_acc(self.acc)
-        return ig.run(self.p, self.law_arr, *self.arrays, self.state, self.hist, int(n_steps), ctrl, out, int(out_every), self.acc)
+        return ig.run(self.p, self.law_arr, *self.arrays, self.state, self.surface, int(n_steps), ctrl, out, int(out_every), self.acc)
 
     # ------------------------------------------------------------------ energies
     def mechanical_energy(self) -> dict[str, float]:

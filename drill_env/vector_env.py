@@ -54,15 +54,15 @@ class DrillStringVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, n)
         t = ph.template
         self._state = np.zeros((n, t.state.size))
-        self._hist = np.zeros((n, t.hist.size))
+        self._surf = np.zeros((n, t.surface.size))
         self._acc = np.zeros((n, ig.N_ACC))
         self._p = np.zeros((n, ig.P_SIZE))
         self._law = np.zeros((n, t.law_arr.size))
-        self.systems = [ph.new_system(self._state[i], self._hist[i], self._acc[i], self._p[i], self._law[i]) for i in range(n)]
+        self.systems = [ph.new_system(self._state[i], self._surf[i], self._acc[i], self._p[i], self._law[i]) for i in range(n)]
         self._es = np.zeros((n, K.X_SIZE))
         self._obs = np.zeros((n, ph.n_obs), np.float32)
         self._dbuf = np.zeros((n, ph.dbuf_rows, K.N_DOWN))
-        self._terms = np.zeros((n, K.N_TERMS))
+        self._terms = np.zeros((n, K.N_TERMS + 1))
         self._metrics = np.zeros((n, K.N_METRICS))
         self._ctrl = np.zeros((n, 4))
         self._act = np.zeros((n, 2))
@@ -113,7 +113,7 @@ class DrillStringVectorEnv(VectorEnv):
         except (ValueError, TypeError):
             raise ValueError(f"actions must have shape ({self.num_envs}, 2), got {np.shape(actions)}") from None
         ph = self.physics
-        K.env_step_batch(self._p, self._law, *ph.template.arrays, self._state, self._hist, self._acc, self._ctrl, self._es, ph.ep, a,
+        K.env_step_batch(self._p, self._law, *ph.template.arrays, self._state, self._surf, self._acc, self._ctrl, self._es, ph.ep, a,
                          self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
         codes = self._codes
         if (codes < 0).any():
@@ -124,7 +124,7 @@ class DrillStringVectorEnv(VectorEnv):
             for i in range(self.num_envs):
                 ph.add_noise(self._obs[i], self._rngs[i])
         tm = self._terms
-        rewards = tm[:, 0] + tm[:, 1] + tm[:, 2] + tm[:, 3] + tm[:, 4] + tm[:, 5]
+        rewards = tm[:, K.R_TOTAL].copy()
         terminated = codes == 1
         self._elapsed += 1
         if self.max_episode_steps is not None:
@@ -134,7 +134,7 @@ class DrillStringVectorEnv(VectorEnv):
         infos: dict[str, Any] = {k: tm[:, j].copy() for j, k in enumerate(_TERM_KEYS)}
         for j, k in enumerate(K.METRICS):
             infos[k] = self._metrics[:, j].copy()
-        infos["bounced"] = terminated.copy()
+        infos["bounced"] = self._metrics[:, 7] > 0.0
         infos["backward_rotation"] = self._metrics[:, 8] > 0.0
         obs = self._obs.copy()
         done = terminated | truncated
@@ -169,7 +169,7 @@ class DrillStringVectorEnv(VectorEnv):
     def __setstate__(self, d):
         self.__dict__.update(d)
         ph = self.physics
-        self.systems = [ph.new_system(self._state[i], self._hist[i], self._acc[i], self._p[i].copy(), self._law[i]) for i in range(self.num_envs)]
+        self.systems = [ph.new_system(self._state[i], self._surf[i], self._acc[i], self._p[i].copy(), self._law[i]) for i in range(self.num_envs)]
         for i, s in enumerate(self.systems):
             s.p = self._p[i]
             s.law_arr = self._law[i]

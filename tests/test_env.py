@@ -77,11 +77,11 @@ def test_spaces_and_types():
     obs, info = env.reset(seed=3)
     assert env.observation_space.dtype == np.float32 and env.action_space.dtype == np.float32
     assert np.all(np.isfinite(env.observation_space.low)) and np.all(np.isfinite(env.observation_space.high))
-    assert obs.shape == (18,) and env.observation_space.contains(obs)
+    assert obs.shape == (19,) and env.observation_space.contains(obs)
     o, r, te, tr, inf = env.step(env.action_space.sample())
     assert type(r) is float and type(te) is bool and type(tr) is bool
-    for k in ("reward_rop", "reward_fluctuation", "reward_stuck", "reward_speed_deviation", "reward_action", "reward_bounce",
-              "stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bounced", "backward_rotation"):
+    for k in ("reward_rop", "reward_fluctuation", "reward_stuck", "reward_speed_deviation", "reward_action", "reward_off_bottom", "reward_backward", "reward_bounce",
+              "stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction"):
         assert k in inf
     assert r == pytest.approx(sum(v for k, v in inf.items() if k.startswith("reward_")))
     assert gym.make(LUMPED, downhole=False).observation_space.shape == (10,)
@@ -205,7 +205,7 @@ def test_run_batch_matches_run():
         s.set_drive(*ph.drive_gains)
         s.reset_steady(w, 6.0, 0.5)
     P = np.stack([s.p for s in systems]); L = np.stack([s.law_arr for s in systems])
-    S = np.stack([s.state for s in systems]); H = np.stack([s.hist for s in systems])
+    S = np.stack([s.state for s in systems]); H = np.stack([s.surface for s in systems])
     A = np.stack([ig.new_acc() for _ in systems]); C = np.stack([[6.0, 6.5, s.steady.hook_load, s.steady.hook_load] for s in systems])
     out = np.zeros((2, 0, ig.N_CHANNELS)); taken = np.zeros(2, np.int64)
     ig.run_batch(P, L, *ph.template.arrays, S, H, 5000, C, out, 0, A, taken, np.ones(2, np.int64))
@@ -225,7 +225,7 @@ def test_sb3_adapter_ppo_smoke():
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, verbose=0, seed=0)
     model.learn(256)
     obs = venv.reset()
-    assert obs.shape == (2, 18)
+    assert obs.shape == (2, 19)
     venv.close()
 
 
@@ -240,7 +240,7 @@ def test_subproc_vec_env_with_module_prefix():
     obs = venv.reset()
     for _ in range(20):
         obs, r, d, _ = venv.step(np.zeros((2, 2), np.float32))
-    assert obs.shape == (2, 18) and np.isfinite(r).all()
+    assert obs.shape == (2, 19) and np.isfinite(r).all()
     venv.close()
 
 

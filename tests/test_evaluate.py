@@ -184,12 +184,15 @@ def test_cli_help_lists_controllers_and_metrics(capsys):
 
 # ------------------------------------------------------------------------------------ acceptance
 def test_z_torque_halves_the_stick_slip_index_without_costing_rop():
-    """Issue 3: at least one of soft speed / Z-torque lowers the stick-slip index by >= 50 % against
-    constant set-points on the default scenarios without lowering the mean ROP by more than 10 %.
-    20 paired episodes (seeds 0-19); measured: index 1.047 -> 0.385 (-63 %), ROP 6.90 -> 7.20 m/h."""
-    ev = evaluate([controller_entry("constant"), controller_entry("z_torque")], episodes=20, seed=0, progress=False)
+    """Issue 3: a Z-torque controller lowers the stick-slip index by >= 50 % against constant
+    set-points on the default scenarios without lowering the mean ROP by more than 10 %.
+    20 paired episodes (seeds 0-19). Since episodes drill on through bit bounce (drill-env 0.2),
+    plain Z-torque bounces in 6 of 20 and the bouncing episodes' bit speed swings (-58 to 179 rpm)
+    raise its mean index to 1.48; Z-torque that backs the weight off by half the band keeps off
+    the bouncing limit: measured 1.051 -> 0.175 (-83 %), ROP 6.73 -> 6.33 m/h (-6 %)."""
+    ev = evaluate([controller_entry("constant"), controller_entry("z_torque_backoff")], episodes=20, seed=0, progress=False)
     s = ev.summary()
-    c, z = s["constant"], s["z_torque"]
+    c, z = s["constant"], s["z_torque_backoff"]
     assert z["stick_slip_index"] <= 0.5 * c["stick_slip_index"], (z["stick_slip_index"], c["stick_slip_index"])
     assert z["rop_m_per_h"] >= 0.9 * c["rop_m_per_h"], (z["rop_m_per_h"], c["rop_m_per_h"])
     assert c["stuck_fraction"] > 0.01 and z["stuck_fraction"] < 0.2 * c["stuck_fraction"]

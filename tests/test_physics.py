@@ -122,9 +122,12 @@ def test_stick_slip_sets_in_sooner_with_higher_wob_and_lower_speed(paper):
     assert t[12.5, 180] == math.inf and t[15, 180] == math.inf
 
 
-def test_bouncing_ends_the_run_early_and_keeps_the_samples(paper):
-    r = simulate(paper, wob_kn=20, rpm=120, duration=100)
+def test_on_bounce_stop_ends_the_run_early_and_keeps_the_samples(paper):
+    # the paper's program: the run stops at the first bounce (numerics.on_bounce = "stop")
+    r = simulate(paper, wob_kn=20, rpm=120, duration=100, on_bounce="stop")
     assert r.status == "bounced" and r.bounced
+    assert r.summary["liftoffs"] == 0 and r.summary["off_bottom_fraction"] == 0.0  # stopped before the step
+    assert r.depth_of_cut.min() >= 0.0
     assert 5 < r.end_time < 100
     assert r.t.size == int(r.end_time / 0.01)
     assert np.all(np.isfinite(r.bit_rpm)) and np.all(np.isfinite(r.wob))
@@ -137,11 +140,12 @@ def limit_cycle(cfg, wob, rpm):
     r = simulate(cfg, wob_kn=wob, rpm=rpm, duration=700)
     assert r.status == "ok"
     m = r.metrics(t_from=300)
-    return {"stuck": m["stuck_fraction"], "range": m["omega_max"] - m["omega_min"], "freq": m["dominant_frequency_hz"]}
+    return {"stuck": m["stuck_fraction"], "range": m["omega_max"] - m["omega_min"], "freq": m["dominant_frequency_hz"],
+            "peak": m["omega_max"]}
 
 
 def assert_close(a, b, rel):
-    for k in a:
+    for k in ("stuck", "range", "freq"):
         assert abs(a[k] / b[k] - 1) < rel, f"{k}: {a[k]} vs {b[k]}"
 
 
@@ -160,14 +164,20 @@ def test_refining_the_mesh_changes_limit_cycle_by_less_than_2_percent(paper):
 
 
 def test_paper_case_mesh_convergence_of_range_and_frequency(paper):
-    # 15 kN / 120 rpm: the stick phase is short (3 % of the time) and its length depends on the
-    # BHA's high-frequency response, so the stuck fraction moves by 5.6 % when the mesh is
-    # refined (0.0304 -> 0.0287, see the README); bit-speed range and frequency converge.
+    # 15 kN / 120 rpm: the stick phase is short (3 % of the time) and begins with a fast torque
+    # dip at the bit (a BHA wave). The 48+10 mesh resolves the dip to -127 N m; from the 2x mesh on
+    # it reaches below -T_fs = -252 N m and the bit turns backwards for a few ms per cycle (down to
+    # -0.38 rad/s), which the paper mesh never does. So the peak bit speed and the frequency are
+    # compared from the paper mesh on, and the whole bit-speed range (backward speeds included)
+    # and the stuck fraction between the 2x and 4x meshes (figures in the README).
     base = limit_cycle(paper.replace(**{"numerics.dt": 1e-3}), 15, 120)
     fine = limit_cycle(refined(paper, 2, 1e-3), 15, 120)
-    assert abs(base["range"] / fine["range"] - 1) < 0.02
+    finer = limit_cycle(refined(paper, 4, 5e-4), 15, 120)
+    assert abs(base["peak"] / fine["peak"] - 1) < 0.02
     assert abs(base["freq"] / fine["freq"] - 1) < 0.02
-    assert abs(base["stuck"] / fine["stuck"] - 1) < 0.08
+    assert abs(fine["range"] / finer["range"] - 1) < 0.02
+    assert abs(fine["freq"] / finer["freq"] - 1) < 0.02
+    assert abs(fine["stuck"] / finer["stuck"] - 1) < 0.08
 
 
 # ------------------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 """The simulation API and command line: arrays, units, early end, plot, errors."""
 
+import json
+import re
 import subprocess
 import sys
 
@@ -28,9 +30,23 @@ def test_cli_writes_npz_and_plot(tmp_path, capsys):
     assert back.meta["wob_kn"] == 15 and back.series["t"].size == 1500
 
 
-def test_cli_reports_bouncing_on_stderr_and_in_the_file(tmp_path, capsys):
+def test_cli_drills_through_bouncing_and_reports_the_time_off_bottom(tmp_path, capsys):
+    out = tmp_path / "c.npz"
+    assert main(["--wob", "20", "--rpm", "60", "--duration", "200", "--out", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "status ok, end 200.00 s" in text
+    frac = float(re.search(r"off bottom ([0-9.]+)% of the time \((\d+) lift-offs", text).group(1))
+    lifts = int(re.search(r"\((\d+) lift-offs", text).group(1))
+    assert frac > 0.1 and lifts > 10  # 20 kN / 60 rpm bounces (the paper's program stopped at 6 s)
+    with np.load(out) as z:
+        assert str(z["status"]) == "ok" and z["t"].size == 20000
+        assert z["off_bottom"].mean() * 100 == pytest.approx(frac, abs=0.5)
+        assert json.loads(str(z["summary"]))["liftoffs"] == lifts
+
+
+def test_cli_on_bounce_stop_reports_bouncing_on_stderr_and_in_the_file(tmp_path, capsys):
     out = tmp_path / "b.npz"
-    assert main(["--wob", "20", "--rpm", "120", "--duration", "60", "--out", str(out), "--no-progress"]) == 0
+    assert main(["--wob", "20", "--rpm", "120", "--duration", "60", "--on-bounce", "stop", "--out", str(out), "--no-progress"]) == 0
     err = capsys.readouterr().err
     assert "bounced" in err
     with np.load(out) as z:

@@ -126,7 +126,10 @@ def test_process_pool_matches_serial(mixed_local):
     serial = sw.sweep(None, MIXED, workers=1, **MIXED_RUN)
     assert mixed_local.run["workers"] == 2
     assert serial.cells == mixed_local.cells
-    assert {c["status"] for c in serial.cells} == {"ok", "bounced"}
+    assert {c["status"] for c in serial.cells} == {"ok"}
+    # a mixed grid: cells that bounce (drilled through and measured) and cells that never leave the rock
+    off = [c["off_bottom_fraction"] for c in serial.cells]
+    assert max(off) > 0.0 and min(off) == 0.0
 
 
 def test_ray_local_instance_gives_identical_cells(mixed_local):

@@ -67,7 +67,10 @@ class EnvConfig(BaseModel):
     w_stuck: float = Field(1.0, ge=0, description="weight of the stuck fraction of the interval")
     w_speed_deviation: float = Field(1.0, ge=0, description="weight of ((EMA rig set-point − Ω_nom)/band)^2")
     w_action: float = Field(0.1, ge=0, description="weight of the squared half action change")
-    bounce_penalty: float = Field(100.0, ge=0, description="penalty when the bit bounces (terminates)")
+    w_off_bottom: float = Field(2.0, ge=0, description="weight of the fraction of the interval the bit is off bottom (bouncing)")
+    w_backward: float = Field(2.0, ge=0, description="weight of the fraction of the interval the bit turns backwards")
+    terminate_on_bounce: bool = Field(False, description="end the episode at the first lift-off (v0 behaviour) instead of drilling on")
+    bounce_penalty: float = Field(100.0, ge=0, description="penalty of the lift-off that ends the episode (terminate_on_bounce=True)")
     speed_ema_tau: float = Field(10.0, gt=0, le=1e4, description="time constant of the set-point average in the deviation term [s]")
     # ---- episodes and scenarios ------------------------------------------------------------
     warmup: bool = Field(True, description="start in developed stick-slip (simulated warm-up); False: steady drilling + perturbation")

@@ -17,6 +17,14 @@ from . import kernel as K
 from .config import EnvConfig
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
+# observation entries added after the first release (drill-env 0.1), by version: a policy trained
+# on an older layout is fed the entries it knows (agents.sb3_policy)
+OBS_ADDED = {"0.2": ("off_bottom_fraction",)}
+
+
+def observation_names(downhole: bool = True) -> list[str]:
+    """Names of the observation entries, in order (``downhole=False``: the surface entries only)."""
+    return list(K.SURFACE_NAMES) + (list(K.DOWN_NAMES) if downhole else [])
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
 
 OBS_HIGH = 10.0
@@ -39,7 +47,8 @@ class Physics:
             base = load_config(base)
         top: dict[str, Any] = {"mode": ecfg.rig, "inertia": ecfg.top_drive_inertia, "torque_limit": ecfg.torque_limit,
                                "kp": ecfg.stiff_kp, "ki": ecfg.stiff_ki}
-        over: dict[str, Any] = {"model": ecfg.model, "top": top}
+        over: dict[str, Any] = {"model": ecfg.model, "top": top,
+                                "numerics.on_bounce": "stop" if ecfg.terminate_on_bounce else "continue"}
         if ecfg.dt is not None:
             over["numerics.dt"] = ecfg.dt
         try:
@@ -114,6 +123,8 @@ class Physics:
         ep[K.E_W_DEV] = ecfg.w_speed_deviation
         ep[K.E_W_ACT] = ecfg.w_action
         ep[K.E_BOUNCE] = ecfg.bounce_penalty
+        ep[K.E_W_OFF] = ecfg.w_off_bottom
+        ep[K.E_W_BACK] = ecfg.w_backward
         ep[K.E_S_OM] = SCALE_OMEGA
         ep[K.E_S_T] = SCALE_TORQUE
         ep[K.E_S_W] = SCALE_WOB
@@ -136,14 +147,14 @@ class Physics:
         return spaces.Box(-1.0, 1.0, (2,), np.float32)
 
     def obs_names(self) -> list[str]:
-        return list(K.SURFACE_NAMES) + (list(K.DOWN_NAMES) if self.ecfg.downhole else [])
+        return observation_names(self.ecfg.downhole)
 
     # ------------------------------------------------------------------ systems
-    def new_system(self, state=None, hist=None, acc=None, p=None, law=None) -> DrillSystem:
+    def new_system(self, state=None, surface=None, acc=None, p=None, law=None) -> DrillSystem:
         """A system sharing the template's (immutable) model; its arrays may be views into batch storage."""
         s = copy.copy(self.template)
         s.state = np.zeros_like(self.template.state) if state is None else state
-        s.hist = np.zeros_like(self.template.hist) if hist is None else hist
+        s.surface = np.zeros_like(self.template.surface) if surface is None else surface
         s.acc = ig.new_acc() if acc is None else acc
         if p is None:
             s.p = self.template.p.copy()
@@ -188,17 +199,19 @@ class Physics:
             t_stick = None
             chunk = int(round(1.0 / s.dt))
             t_end = ecfg.warmup_max
-            while s.time < t_end - 1e-9 and not s.bounced:
+            lifted = False  # a warm-up in which the bit leaves the rock is redrawn
+            while s.time < t_end - 1e-9 and not lifted:
                 s.advance(chunk, omega, hook)
+                lifted = s.stopped or s.acc[ig.A_OFF_BOTTOM] > 0
                 if t_stick is None and s.acc[ig.A_STUCK] > 0:
                     t_stick = s.time
                     t_end = min(t_end, s.time) + ecfg.warmup_settle
-            if not s.bounced and t_stick is not None:
+            if not lifted and t_stick is not None:
                 status = "stick-slip"
                 break
             last = attempt == attempts - 1 or not free
             if last:
-                if s.bounced:
+                if lifted:
                     # no redraw left: start from steady drilling with the last draw instead
                     st = s.reset_steady(wob, omega, ecfg.steady_perturbation)
                     status = "bounced; steady start"

@@ -177,7 +177,7 @@ class DrillStringEnv(gym.Env):
         self._es = np.zeros(K.X_SIZE)
         self._obs = np.zeros(ph.n_obs, np.float32)
         self._dbuf = np.zeros((ph.dbuf_rows, K.N_DOWN))
-        self._terms = np.zeros(K.N_TERMS)
+        self._terms = np.zeros(K.N_TERMS + 1)
         self._metrics = np.zeros(K.N_METRICS)
         self._ctrl = np.zeros(4)
         self._act = np.zeros(2)
@@ -210,7 +210,7 @@ class DrillStringEnv(gym.Env):
         except (IndexError, TypeError, ValueError):
             raise ValueError(f"action must have shape (2,), got {np.shape(action)}") from None
         s = self.system
-        code = K.env_step(*self._args, s.state, s.hist, s.acc, self._ctrl, self._es, self.physics.ep, a,
+        code = K.env_step(*self._args, s.state, s.surface, s.acc, self._ctrl, self._es, self.physics.ep, a,
                           self._obs, self._terms, self._metrics, self._dbuf, self._out)
         if code < 0:
             raise ValueError(f"action {np.asarray(action).tolist()} is not finite (NaN or infinite values are not allowed)")
@@ -220,13 +220,13 @@ class DrillStringEnv(gym.Env):
         m = self._metrics.tolist()
         info = dict(zip(_TERM_KEYS, t))
         info.update(zip(K.METRICS, m))
-        info["bounced"] = code == 1
+        info["bounced"] = m[7] > 0.0
         info["backward_rotation"] = m[8] > 0.0
         if self._renderer is not None:
             self._renderer.record(s, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
-        return self._obs.copy(), t[0] + t[1] + t[2] + t[3] + t[4] + t[5], code == 1, False, info
+        return self._obs.copy(), t[K.R_TOTAL], code == 1, False, info
 
     def render(self):
         if self.render_mode is None:

@@ -36,7 +36,7 @@ E_W_FLUCT = 16
 E_W_STUCK = 17
 E_W_DEV = 18
 E_W_ACT = 19
-E_BOUNCE = 20
+E_BOUNCE = 20  # penalty of a lift-off that ends the episode (terminate_on_bounce)
 E_S_OM = 21  # observation scales
 E_S_T = 22
 E_S_W = 23
@@ -44,7 +44,9 @@ E_S_V = 24
 E_S_D = 25
 E_HIGH = 26  # observation bound
 E_BIT_AREA = 27  # π a^2 [m^2]
-E_SIZE = 28
+E_W_OFF = 28  # weight of the fraction of the interval off bottom
+E_W_BACK = 29  # weight of the fraction of the interval turning backwards
+E_SIZE = 30
 
 # ---- env state (per system) ---------------------------------------------------------------
 X_SP_OM = 0  # applied rig-speed set-point [rad/s]
@@ -62,8 +64,9 @@ X_STEPS = 11  # control intervals since reset
 X_SIZE = 12
 
 # ---- reward terms and metrics ---------------------------------------------------------------
-TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "bounce")
+TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
 N_TERMS = len(TERMS)
+R_TOTAL = N_TERMS  # the terms array has one more slot: the reward, their sum (computed here only)
 METRICS = (
     "stick_slip_index",  # (max - min) / (2 mean) of bit speed over the interval (1 when the mean is 0)
     "stuck_fraction",
@@ -72,13 +75,15 @@ METRICS = (
     "bit_rpm_mean",
     "rig_rpm_setpoint",
     "surface_wob_kn",
-    "bounced",
-    "backward_rotation",
+    "bounced",  # 1 when the bit was off bottom during the interval
+    "backward_rotation",  # 1 when the bit turned backwards during the interval
+    "off_bottom_fraction",
+    "backward_fraction",
 )
 N_METRICS = len(METRICS)
 
 N_SURFACE = 10
-N_DOWN = 8
+N_DOWN = 9
 SURFACE_NAMES = (
     "top_drive_speed",
     "surface_torque",
@@ -91,7 +96,8 @@ SURFACE_NAMES = (
     "nominal_wob",
     "speed_deviation_avg",
 )
-DOWN_NAMES = ("bit_speed_min", "bit_speed_mean", "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction")
+DOWN_NAMES = ("bit_speed_min", "bit_speed_mean", "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction",
+              "off_bottom_fraction")
 # measured entries (noise applies): surface 0-3, every downhole entry
 MEASURED_SURFACE = (0, 1, 2, 3)
 
@@ -129,6 +135,7 @@ def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
         doc = acc[ig.A_DOC_SUM] * inv
         vbit = acc[ig.A_V_SUM] * inv
         stuck = acc[ig.A_STUCK] * inv
+        off = acc[ig.A_OFF_BOTTOM] * inv
     else:
         top = state[2 * na + nt]
         tsurf = 0.0
@@ -140,6 +147,7 @@ def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
         doc = sc[ig.S_DOC]
         vbit = state[2 * na - 1]
         stuck = sc[ig.S_STUCK]
+        off = 1.0 if sc[ig.S_DOC] < 0.0 else 0.0
     obs[0] = _clip(top / s_om, -hi, hi)
     obs[1] = _clip(tsurf / s_t, -hi, hi)
     obs[2] = _clip((ep[E_WEIGHT] - sc[ig.S_SP_HOOK]) / s_w, -hi, hi)
@@ -170,6 +178,7 @@ def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
             row[5] = _clip(doc / ep[E_S_D], -hi, hi)
             row[6] = _clip(vbit / s_v, -hi, hi)
             row[7] = stuck
+            row[8] = off
         es[X_DPTR] = ptr
         # the oldest row is the one written ``delay`` intervals ago
         old = dbuf[(ptr + 1) % nd]
@@ -178,8 +187,9 @@ def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
 
 
 @njit(cache=True)
-def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
-    """One control interval. Returns 0 (running), 1 (the bit bounced) or -1 (non-finite action)."""
+def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+    """One control interval. Returns 0 (running), 1 (the run stopped at a lift-off: only with
+    ``p[P_STOP_ON_BOUNCE] = 1``, ``terminate_on_bounce``) or -1 (non-finite action)."""
     a0 = action[0]
     a1 = action[1]
     if not (math.isfinite(a0) and math.isfinite(a1)):
@@ -211,8 +221,8 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist,
     ctrl[3] = weight - new_w
     ig.reset_acc(acc)
     n = int(ep[E_NSTEPS])
-    taken = ig._run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, n, ctrl, out, 0, acc)
-    bounced = taken < n
+    taken = ig._run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n, ctrl, out, 0, acc)
+    stopped = taken < n
     es[X_SP_OM] = new_om
     es[X_SP_W] = new_w
     es[X_EMA_OM] += ep[E_EMA] * (new_om - es[X_EMA_OM])
@@ -237,7 +247,8 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist,
         om_rng = acc[ig.A_OMEGA_MAX] - acc[ig.A_OMEGA_MIN]
         ssi = om_rng / (2.0 * om_mean) if om_mean > 0.0 else 1.0
         mse = acc[ig.A_BIT_ENERGY] / (ep[E_BIT_AREA] * drilled) / 1e6 if drilled > 0.0 else np.inf
-        back = 1.0 if acc[ig.A_BACKWARD] > 0.0 else 0.0
+        off = acc[ig.A_OFF_BOTTOM] * inv
+        back = acc[ig.A_BACKWARD] * inv
     else:
         rop = 0.0
         fl = 0.0
@@ -245,6 +256,7 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist,
         om_mean = 0.0
         ssi = 0.0
         mse = np.inf
+        off = 1.0 if stopped else 0.0
         back = 0.0
     dev = (es[X_EMA_OM] - nom) / ep[E_BAND_OM]
     terms[0] = ep[E_W_ROP] * rop / es[X_ROP_NOM]
@@ -252,7 +264,13 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist,
     terms[2] = -ep[E_W_STUCK] * stuck
     terms[3] = -ep[E_W_DEV] * dev * dev
     terms[4] = -ep[E_W_ACT] * (da0 * da0 + da1 * da1)
-    terms[5] = -ep[E_BOUNCE] if bounced else 0.0
+    terms[5] = -ep[E_W_OFF] * off
+    terms[6] = -ep[E_W_BACK] * back
+    terms[7] = -ep[E_BOUNCE] if stopped else 0.0
+    total = 0.0
+    for j in range(N_TERMS):
+        total += terms[j]
+    terms[R_TOTAL] = total
     metrics[0] = ssi
     metrics[1] = stuck
     metrics[2] = rop * 3600.0
@@ -260,26 +278,28 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist,
     metrics[4] = om_mean / RPM
     metrics[5] = new_om / RPM
     metrics[6] = new_w / 1e3
-    metrics[7] = 1.0 if bounced else 0.0
-    metrics[8] = back
+    metrics[7] = 1.0 if (stopped or off > 0.0) else 0.0
+    metrics[8] = 1.0 if back > 0.0 else 0.0
+    metrics[9] = off
+    metrics[10] = back
     _ = cdt
-    return 1 if bounced else 0
+    return 1 if stopped else 0
 
 
 @njit(cache=True)
-def env_step(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+def env_step(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
     """One control interval of one environment (see :func:`_env_step_one`)."""
-    return _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+    return _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
 
 
 @njit(cache=True, parallel=True)
-def env_step_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, hist, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
+def env_step_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
     """One control interval of ``N`` environments in parallel (leading axis ``N`` on every
     per-system array; ``ep`` and the model arrays are shared)."""
     n = state.shape[0]
     for i in prange(n):
         codes[i] = _env_step_one(
-            p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], hist[i], acc[i], ctrl[i], es[i], ep,
+            p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], surf[i], acc[i], ctrl[i], es[i], ep,
             action[i], obs[i], terms[i], metrics[i], dbuf[i], out,
         )
 

@@ -4,6 +4,28 @@ env_kwargs:
   drive: z_torque
   control_dt: 0.1
   max_episode_steps: 300
+# trained with drill-env 0.1: episodes ended at the first bit bounce, backward rotation was not modelled,
+# and the observation had no off-bottom entry (the loader feeds the model these 18 entries)
+trained_on: drill-env 0.1 (episodes ended at the first bit bounce; no backward rotation)
+observation_names:
+- top_drive_speed
+- surface_torque
+- hook_load_wob
+- block_velocity
+- rig_speed_setpoint
+- prev_action_speed
+- prev_action_wob
+- nominal_speed
+- nominal_wob
+- speed_deviation_avg
+- bit_speed_min
+- bit_speed_mean
+- bit_speed_max
+- wob
+- tob
+- depth_of_cut
+- bit_velocity
+- stuck_fraction
 seed: 0
 total_timesteps: 10000000
 n_envs: 32
