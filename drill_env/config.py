@@ -13,11 +13,14 @@ from __future__ import annotations
 import copy
 import functools
 import math
+import types
+import typing
 from pathlib import Path
 from typing import Any, Literal, Mapping
 
+import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 __all__ = [
     "ConfigError",
@@ -42,8 +45,32 @@ class ConfigError(ValueError):
     """A configuration value is out of its valid range (the message names field, value, range)."""
 
 
+def _is_numeric(annotation: Any) -> bool:
+    """An ``int``/``float`` field (possibly ``| None``), not a bool one."""
+    if annotation in (int, float):
+        return True
+    args = typing.get_args(annotation)
+    return (typing.get_origin(annotation) in (typing.Union, types.UnionType)
+            and any(a in (int, float) for a in args) and all(a in (int, float, type(None)) for a in args))
+
+
+def reject_bool(cls: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
+    """Before-validator of every field: a boolean is not a number (pydantic would read ``true`` as 1)."""
+    if isinstance(value, (bool, np.bool_)):
+        field = cls.model_fields.get(info.field_name or "")
+        if field is not None and _is_numeric(field.annotation):
+            raise ValueError("a number is needed, not a boolean")
+    return value
+
+
 class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True)
+    # allow_inf_nan=False: an infinite or NaN value is an error naming its field
+    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_bool(cls, value: Any, info: ValidationInfo) -> Any:
+        return reject_bool(cls, value, info)
 
 
 class SectionConfig(_Frozen):
@@ -240,7 +267,52 @@ class DrillConfig(_Frozen):
         return make_config(self.to_dict(), **overrides)
 
 
-def _format_error(exc: ValidationError) -> str:
+_OPS = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+
+
+def _model_inside(annotation: Any) -> type[BaseModel] | None:
+    """The model class a field holds (directly, as ``X | None`` or as ``tuple[X, ...]``), if any."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for a in typing.get_args(annotation):
+        m = _model_inside(a)
+        if m is not None:
+            return m
+    return None
+
+
+def _field_at(model: type[BaseModel] | None, loc: tuple) -> Any:
+    """The pydantic ``FieldInfo`` of the field an error location points to (None for a model-level error)."""
+    cls: Any = model
+    info = None
+    for part in loc:
+        if isinstance(part, int):  # an item of a tuple of sections
+            info = None
+            continue
+        if cls is None or part not in getattr(cls, "model_fields", {}):
+            return None
+        info = cls.model_fields[part]
+        cls = _model_inside(info.annotation)
+    return info
+
+
+def field_range(model: type[BaseModel] | None, loc: tuple) -> str:
+    """The valid range of a field from its constraints, e.g. ``"> 0 and <= 1000"`` ("" if none)."""
+    info = _field_at(model, loc)
+    if info is None:
+        return ""
+    parts = []
+    for meta in info.metadata:
+        for key, op in _OPS:
+            v = getattr(meta, key, None)
+            if v is not None:
+                parts.append(f"{op} {v:g}")
+    return " and ".join(parts)
+
+
+def _format_error(exc: ValidationError, model: type[BaseModel] | None = None, title: str = "invalid drill-env configuration") -> str:
+    """One line per error: the field's dotted path, what is wrong, the value and the field's whole
+    valid range (all its bounds, also for a NaN, which fails every bound)."""
     lines = []
     for err in exc.errors():
         loc = ".".join(str(p) for p in err["loc"] if p != "__root__")
@@ -249,18 +321,19 @@ def _format_error(exc: ValidationError) -> str:
             msg = msg[len("Value error, ") :]
         inp = err.get("input")
         ctx = err.get("ctx") or {}
+        rng = field_range(model, tuple(err["loc"]))
         bounds = {k: v for k, v in ctx.items() if k in ("gt", "ge", "lt", "le")}
-        if bounds:
-            rng = " and ".join(
-                f"{ {'gt': '>', 'ge': '>=', 'lt': '<', 'le': '<='}[k]} {v}" for k, v in bounds.items()
-            )
-            msg = f"{msg}; got {inp!r} (valid range: {rng})"
-        elif err["type"] == "extra_forbidden":
+        if err["type"] == "extra_forbidden":
             msg = f"unknown configuration key {loc!r}"
+        elif rng and not isinstance(inp, (dict, list, tuple)):
+            msg = f"{msg}; got {inp!r} (valid range: {rng})"
+        elif bounds:
+            rng = " and ".join(f"{dict(_OPS)[k]} {v}" for k, v in bounds.items())
+            msg = f"{msg}; got {inp!r} (valid range: {rng})"
         elif not isinstance(inp, (dict, list, tuple)) and "got" not in msg:
             msg = f"{msg}; got {inp!r}"
         lines.append(f"{loc}: {msg}" if loc else msg)
-    return "invalid drill-env configuration: " + "; ".join(lines)
+    return f"{title}: " + "; ".join(lines)
 
 
 def set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
@@ -310,13 +383,29 @@ def make_config(base: Mapping[str, Any] | DrillConfig | None = None, **overrides
     try:
         return DrillConfig.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_format_error(exc)) from None
+        raise ConfigError(_format_error(exc, DrillConfig)) from None
 
 
 @functools.lru_cache(maxsize=1)
 def default_config() -> DrillConfig:
     """The paper case of MODEL.md section 2 (identical to ``configs/paper.yaml``; immutable)."""
     return DrillConfig()
+
+
+def read_yaml(path: str | Path) -> Any:
+    """``yaml.safe_load`` of a file; a syntax error is a :class:`ConfigError` naming the file, the
+    line and the column (1-based), not a PyYAML traceback."""
+    path = Path(path)
+    try:
+        with path.open() as fh:
+            return yaml.safe_load(fh) or {}
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        where = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        what = " ".join(str(x) for x in (getattr(exc, "context", None), getattr(exc, "problem", None)) if x) or str(exc)
+        raise ConfigError(f"configuration file {str(path)!r}{where}: invalid YAML: {what}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"configuration file {str(path)!r} cannot be read: {exc}") from None
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> DrillConfig:
@@ -326,8 +415,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> DrillConfig
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"configuration file {str(path)!r} does not exist")
-    with path.open() as fh:
-        data = yaml.safe_load(fh) or {}
+    data = read_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError(f"configuration file {str(path)!r} must hold a mapping at top level")
     try:

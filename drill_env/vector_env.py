@@ -17,6 +17,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -25,6 +26,7 @@ from . import integrator as ig
 from .envs import kernel as K
 from .envs.config import make_env_config
 from .envs.core import Physics
+from .envs.drill_string import bad_action_message
 
 __all__ = ["DrillStringVectorEnv"]
 
@@ -107,11 +109,13 @@ class DrillStringVectorEnv(VectorEnv):
         return self._obs.copy(), infos
 
     def step(self, actions):
+        if self._needs_reset:
+            raise ResetNeeded("step() was called before reset(): call reset(seed=...) to start the episodes of the batch")
         a = self._act
         try:
             a[:] = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
         except (ValueError, TypeError):
-            raise ValueError(f"actions must have shape ({self.num_envs}, 2), got {np.shape(actions)}") from None
+            raise ValueError(bad_action_message(actions, (self.num_envs, 2), "actions")) from None
         ph = self.physics
         K.env_step_batch(self._p, self._law, *ph.template.arrays, self._state, self._hist, self._acc, self._ctrl, self._es, ph.ep, a,
                          self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)

@@ -13,13 +13,24 @@ import math
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
-from ..config import ConfigError, DrillConfig, _format_error
+from ..config import ConfigError, DrillConfig, _format_error, reject_bool
 
-__all__ = ["EnvConfig", "default_env_config", "make_env_config"]
+__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "check_scenario_value"]
 
 Range = tuple[float, float]
+
+# absolute limits of each scenario quantity: of the ``<key>_range`` options and of a value pinned by
+# ``reset(options={key: value})`` (the env narrows rpm to rpm_limits and wob_kn to what the string
+# can hold, see drill_env.envs.core.Physics.scenario_limits)
+SCENARIO_LIMITS: dict[str, tuple[float, float]] = {
+    "rpm": (1.0, 1000.0),
+    "wob_kn": (0.0, 1e4),
+    "epsilon_mpa": (1.0, 1e4),
+    "mu": (0.0, 5.0),
+    "perturbation": (0.0, 10.0),
+}
 
 
 def _check_range(name: str, r: Range, lo: float, hi: float) -> None:
@@ -28,10 +39,27 @@ def _check_range(name: str, r: Range, lo: float, hi: float) -> None:
         raise ValueError(f"{name} = {r!r} must be a (low, high) pair with {lo:g} <= low <= high <= {hi:g}")
 
 
+def check_scenario_value(name: str, x: float, lo: float, hi: float, *, open_lo: bool = False, open_hi: bool = False,
+                         unit: str = "", why: str = "", what: str = "") -> None:
+    """Raise ``ValueError`` naming ``name`` (after ``what``, e.g. "reset option"), the value and the
+    valid interval unless ``x`` is a finite number inside it."""
+    ok = (lo < x if open_lo else lo <= x) and (x < hi if open_hi else x <= hi)
+    if not (math.isfinite(x) and ok):
+        u = f" {unit}" if unit else ""
+        rng = f"{lo:.4g} {'<' if open_lo else '<='} {name} {'<' if open_hi else '<='} {hi:.4g}{u}"
+        head = f"{what} {name}" if what else name
+        raise ValueError(f"{head} = {x!r}{u} is out of range (valid range: {rng}{'; ' + why if why else ''})")
+
+
 class EnvConfig(BaseModel):
     """Options of the drillstring environment (all SI unless the name says rpm / kN / MPa)."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True, arbitrary_types_allowed=True)
+    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True, arbitrary_types_allowed=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_bool(cls, value: Any, info: ValidationInfo) -> Any:
+        return reject_bool(cls, value, info)
 
     # ---- physics -------------------------------------------------------------------------
     model: Literal["fe", "lumped"] = Field("fe", description="finite-element string or the lumped 2-DOF RGD model")
@@ -83,12 +111,9 @@ class EnvConfig(BaseModel):
 
     @model_validator(mode="after")
     def _ranges(self) -> "EnvConfig":
-        _check_range("rpm_range", self.rpm_range, 1.0, 1000.0)
+        for key, (lo, hi) in SCENARIO_LIMITS.items():
+            _check_range(f"{key}_range", getattr(self, f"{key}_range"), lo, hi)
         _check_range("rpm_limits", self.rpm_limits, 0.1, 1000.0)
-        _check_range("wob_kn_range", self.wob_kn_range, 0.0, 1e4)
-        _check_range("epsilon_mpa_range", self.epsilon_mpa_range, 1.0, 1e4)
-        _check_range("mu_range", self.mu_range, 0.0, 5.0)
-        _check_range("perturbation_range", self.perturbation_range, 0.0, 10.0)
         lo, hi = self.rpm_limits
         if not (lo <= self.rpm_range[0] and self.rpm_range[1] <= hi):
             raise ValueError(f"rpm_range = {self.rpm_range!r} must lie inside rpm_limits = {self.rpm_limits!r}")
@@ -109,4 +134,4 @@ def make_env_config(**kwargs: Any) -> EnvConfig:
     try:
         return EnvConfig(**kwargs)
     except ValidationError as exc:
-        raise ConfigError(_format_error(exc).replace("invalid drill-env configuration", "invalid DrillString environment option")) from None
+        raise ConfigError(_format_error(exc, EnvConfig, "invalid DrillString environment option")) from None

@@ -14,7 +14,7 @@ from .. import integrator as ig
 from ..config import ConfigError, DrillConfig, default_config, load_config
 from ..system import DrillSystem
 from . import kernel as K
-from .config import EnvConfig
+from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
@@ -46,12 +46,12 @@ class Physics:
             cfg = base.replace(**over)
         except ConfigError as exc:
             raise ConfigError(f"invalid DrillString environment option (physics): {exc}") from None
+        self.cfg = cfg
         # the cutting stiffness n a ζ ε enters the stability limit: check the strongest rock drawn
         try:
-            cfg.replace(rock={"epsilon": ecfg.epsilon_mpa_range[1] * 1e6})
+            self.check_rock(ecfg.epsilon_mpa_range[1])
         except ConfigError as exc:
             raise ConfigError(f"epsilon_mpa_range = {ecfg.epsilon_mpa_range!r} reaches a rock too stiff for dt: {exc}") from None
-        self.cfg = cfg
         self.template = DrillSystem(cfg)
         t = self.template
         dt = t.dt
@@ -66,14 +66,28 @@ class Physics:
         law = t.law
         self.W_fs = law.W_fs
         self.weight = float(t.model.axial.force.sum())
-        lo, hi = ecfg.wob_kn_range
         w_min = self.W_fs + 500.0
         w_max = 0.9 * self.weight
-        if lo * 1e3 <= self.W_fs or hi * 1e3 >= w_max:
-            raise ConfigError(
-                f"wob_kn_range = {ecfg.wob_kn_range!r} kN must lie inside ({self.W_fs / 1e3:.4g}, {w_max / 1e3:.4g}) kN "
-                f"(above the wear-flat threshold W_fs, below 90% of the string weight)"
-            )
+        # the valid values of each scenario quantity: a drawn range must lie inside, a pinned value too
+        lim = SCENARIO_LIMITS
+        self.scenario_limits: dict[str, dict[str, Any]] = {
+            "rpm": dict(lo=max(lim["rpm"][0], ecfg.rpm_limits[0]), hi=min(lim["rpm"][1], ecfg.rpm_limits[1]), unit="rev/min",
+                        why=f"inside rpm_limits = {ecfg.rpm_limits!r}"),
+            "wob_kn": dict(lo=max(lim["wob_kn"][0], self.W_fs / 1e3), hi=min(lim["wob_kn"][1], w_max / 1e3), open_lo=True, open_hi=True,
+                           unit="kN", why="above the wear-flat threshold W_fs, below 90% of the string weight"),
+            "epsilon_mpa": dict(lo=lim["epsilon_mpa"][0], hi=lim["epsilon_mpa"][1], unit="MPa"),
+            "mu": dict(lo=lim["mu"][0], hi=lim["mu"][1]),
+            "perturbation": dict(lo=lim["perturbation"][0], hi=lim["perturbation"][1], unit="rad"),
+        }
+        for bound in ecfg.wob_kn_range:
+            try:
+                check_scenario_value("wob_kn", bound, **self.scenario_limits["wob_kn"])
+            except ValueError:
+                wl = self.scenario_limits["wob_kn"]
+                raise ConfigError(
+                    f"wob_kn_range = {ecfg.wob_kn_range!r} kN must lie inside ({wl['lo']:.4g}, {wl['hi']:.4g}) kN "
+                    f"(above the wear-flat threshold W_fs, below 90% of the string weight)"
+                ) from None
         self.zeta_p = float(cfg.string.sections[0].polar_moment * math.sqrt(cfg.material.G * cfg.material.rho))
         J = ecfg.top_drive_inertia
         self.stiff_gains = (t.kp, t.ki)
@@ -127,6 +141,40 @@ class Physics:
         measured = list(K.MEASURED_SURFACE) + (list(range(K.N_SURFACE, K.N_SURFACE + K.N_DOWN)) if ecfg.downhole else [])
         self.measured = np.array(measured, dtype=np.intp)
 
+    def check_rock(self, epsilon_mpa: float) -> None:
+        """Raise :class:`ConfigError` if a rock of intrinsic specific energy ``epsilon_mpa`` is too
+        stiff for the integration step (the cutting stiffness enters the stability limit)."""
+        self.cfg.replace(rock={"epsilon": float(epsilon_mpa) * 1e6})
+
+    def check_options(self, options: Mapping[str, Any] | None) -> dict[str, Any]:
+        """Validated ``reset`` options: known keys, numbers inside the same limits as the scenario
+        ranges of the constructor (:attr:`scenario_limits`), ``warmup`` a boolean (see :func:`strict_bool`)."""
+        if options is None:
+            return {}
+        if not isinstance(options, Mapping):
+            raise TypeError(f"reset options must be a mapping, got {type(options).__name__}")
+        out: dict[str, Any] = {}
+        for k, v in options.items():
+            if k not in RESET_OPTION_KEYS:
+                raise ValueError(f"unknown reset option {k!r} (valid: {', '.join(RESET_OPTION_KEYS)})")
+            if k == "warmup":
+                out[k] = strict_bool(v, "reset option warmup")
+                continue
+            if isinstance(v, (bool, np.bool_)):
+                raise ValueError(f"reset option {k} = {v!r} must be a number, not a boolean")
+            try:
+                x = float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"reset option {k} = {v!r} must be a number") from None
+            check_scenario_value(k, x, what="reset option", **self.scenario_limits[k])
+            if k == "epsilon_mpa" and x > self.ecfg.epsilon_mpa_range[1]:
+                try:
+                    self.check_rock(x)
+                except ConfigError as exc:
+                    raise ValueError(f"reset option epsilon_mpa = {x!r} MPa is a rock too stiff for dt: {exc}") from None
+            out[k] = x
+        return out
+
     # ------------------------------------------------------------------ spaces
     def observation_space(self) -> spaces.Box:
         return spaces.Box(-OBS_HIGH, OBS_HIGH, (self.n_obs,), np.float32)
@@ -159,7 +207,7 @@ class Physics:
         """Draw a scenario from ``rng`` (pinned by ``options``), simulate the warm-up, prime ``es``,
         ``dbuf`` and write the first observation to ``obs``. Returns the scenario (for ``info``)."""
         ecfg = self.ecfg
-        opts = _check_options(options, self.W_fs)
+        opts = self.check_options(options)
         warm = bool(opts.get("warmup", ecfg.warmup))
         ranges = (ecfg.rpm_range, ecfg.wob_kn_range, ecfg.epsilon_mpa_range, ecfg.mu_range, ecfg.perturbation_range)
         n = self.n_steps
@@ -242,29 +290,9 @@ class Physics:
             obs[idx] = np.clip(obs[idx].astype(np.float64) + self.ecfg.obs_noise * z, -OBS_HIGH, OBS_HIGH)
 
 
-def _check_options(options: Mapping[str, Any] | None, W_fs: float) -> dict[str, Any]:
-    if options is None:
-        return {}
-    if not isinstance(options, Mapping):
-        raise TypeError(f"reset options must be a mapping, got {type(options).__name__}")
-    out = {}
-    for k, v in options.items():
-        if k not in RESET_OPTION_KEYS:
-            raise ValueError(f"unknown reset option {k!r} (valid: {', '.join(RESET_OPTION_KEYS)})")
-        if k == "warmup":
-            out[k] = bool(v)
-            continue
-        try:
-            x = float(v)
-        except (TypeError, ValueError):
-            raise ValueError(f"reset option {k} = {v!r} must be a number") from None
-        if not math.isfinite(x):
-            raise ValueError(f"reset option {k} = {v!r} must be finite")
-        if k in ("rpm", "epsilon_mpa") and x <= 0:
-            raise ValueError(f"reset option {k} = {x!r} must be positive (valid range: > 0)")
-        if k in ("mu", "perturbation") and x < 0:
-            raise ValueError(f"reset option {k} = {x!r} must be non-negative (valid range: >= 0)")
-        if k == "wob_kn" and x * 1e3 <= W_fs:
-            raise ValueError(f"reset option wob_kn = {x!r} must exceed the wear-flat threshold W_fs = {W_fs / 1e3:.4g} kN")
-        out[k] = x
-    return out
+def strict_bool(value: Any, name: str) -> bool:
+    """``value`` if it is a boolean (Python or NumPy), else ``ValueError`` naming ``name``: a string
+    such as ``"false"`` would be true by truthiness, so it is refused rather than guessed."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{name} = {value!r} must be a boolean (True or False), got {type(value).__name__}")

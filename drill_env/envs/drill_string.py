@@ -6,6 +6,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.error import ResetNeeded
 
 from .. import integrator as ig
 from . import kernel as K
@@ -13,9 +14,24 @@ from .config import make_env_config
 from .core import Physics
 from .render import Renderer
 
-__all__ = ["DrillStringEnv"]
+__all__ = ["DrillStringEnv", "bad_action_message"]
 
 _TERM_KEYS = tuple(f"reward_{t}" for t in K.TERMS)
+
+
+def bad_action_message(action: Any, shape: tuple, name: str = "action") -> str:
+    """Why ``action`` is not an action of ``shape``: the wrong shape, or entries that are not numbers."""
+    try:
+        got = np.shape(action)
+    except ValueError:  # ragged nesting
+        got = None
+    if got == shape:
+        try:
+            shown = np.asarray(action).tolist()
+        except (TypeError, ValueError):
+            shown = action
+        return f"the entries of the {name} must be numbers (shape {shape}), got {shown!r}"
+    return f"{name} must have shape {shape}, got {'a ragged sequence' if got is None else f'shape {got}'}: {action!r}"
 
 
 class DrillStringEnv(gym.Env):
@@ -192,6 +208,7 @@ class DrillStringEnv(gym.Env):
         s = self.system
         info = self.physics.reset_system(s, self._es, self._obs, self._dbuf, self.np_random, options)
         self._args = (s.p, s.law_arr) + s.arrays
+        self._needs_reset = False
         self.physics.add_noise(self._obs, self.np_random)
         if self._renderer is not None:
             self._renderer.clear()
@@ -201,6 +218,8 @@ class DrillStringEnv(gym.Env):
         return self._obs.copy(), info
 
     def step(self, action):
+        if self._needs_reset:
+            raise ResetNeeded("step() was called before reset(): call env.reset(seed=...) to start an episode")
         a = self._act
         try:
             a[0] = action[0]
@@ -208,7 +227,7 @@ class DrillStringEnv(gym.Env):
             if len(action) != 2:
                 raise IndexError
         except (IndexError, TypeError, ValueError):
-            raise ValueError(f"action must have shape (2,), got {np.shape(action)}") from None
+            raise ValueError(bad_action_message(action, (2,))) from None
         s = self.system
         code = K.env_step(*self._args, s.state, s.hist, s.acc, self._ctrl, self._es, self.physics.ep, a,
                           self._obs, self._terms, self._metrics, self._dbuf, self._out)

@@ -1,0 +1,189 @@
+"""Issue 12: bad input gets a clear error (naming the parameter and what is valid) before any work
+starts, and nothing finished is thrown away. One test (or a few) per case of the issue."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.error import ResetNeeded
+
+import drill_env  # noqa: F401  (registration)
+from drill_env.config import ConfigError, load_config
+from drill_env.envs import DrillStringEnv
+from drill_env.vector_env import DrillStringVectorEnv
+
+LUMPED = "DrillStringLumped-v0"
+
+
+@pytest.fixture(scope="module")
+def env():
+    return DrillStringEnv(model="lumped")
+
+
+@pytest.fixture(scope="module")
+def venv():
+    return DrillStringVectorEnv(2, model="lumped")
+
+
+# ------------------------------------------------------------------ 1. pinned reset options
+@pytest.mark.parametrize(
+    "options, match",
+    [
+        ({"rpm": 1000.0}, r"reset option rpm = 1000.0 rev/min is out of range \(valid range: 10 <= rpm <= 250 rev/min; inside rpm_limits"),
+        ({"rpm": 5.0}, r"reset option rpm = 5.0 .*10 <= rpm <= 250"),
+        ({"wob_kn": 500.0, "warmup": False}, r"reset option wob_kn = 500.0 kN .*7.776 < wob_kn < 469.1 kN; above the wear-flat threshold W_fs, below 90% of the string weight"),
+        ({"wob_kn": 5.0}, r"reset option wob_kn = 5.0 kN .*7.776 < wob_kn"),
+        ({"mu": 7.0}, r"reset option mu = 7.0 .*0 <= mu <= 5"),
+        ({"mu": float("nan")}, r"reset option mu = nan .*0 <= mu <= 5"),
+        ({"epsilon_mpa": 0.5}, r"reset option epsilon_mpa = 0.5 MPa .*1 <= epsilon_mpa <= 1e\+04 MPa"),
+        ({"perturbation": 11.0, "warmup": False}, r"reset option perturbation = 11.0 rad .*0 <= perturbation <= 10 rad"),
+        ({"rpm": True}, r"reset option rpm = True must be a number, not a boolean"),
+    ],
+)
+def test_pinned_reset_options_use_the_constructor_limits(env, options, match):
+    with pytest.raises(ValueError, match=match):
+        env.reset(seed=0, options=options)
+
+
+def test_pinned_rpm_follows_the_configured_rpm_limits():
+    e = DrillStringEnv(model="lumped", rpm_limits=(10.0, 400.0), rpm_range=(40.0, 70.0))
+    _, info = e.reset(seed=0, options={"rpm": 300.0, "warmup": False})
+    assert info["scenario"]["rpm"] == 300.0
+    with pytest.raises(ValueError, match=r"10 <= rpm <= 400 rev/min"):
+        e.reset(seed=0, options={"rpm": 401.0})
+
+
+def test_pinned_rock_too_stiff_for_the_fe_step():
+    e = DrillStringEnv(model="fe")
+    with pytest.raises(ValueError, match=r"reset option epsilon_mpa = 5000.0 MPa is a rock too stiff for dt: .*numerics.dt"):
+        e.reset(seed=0, options={"epsilon_mpa": 5000.0, "warmup": False})
+
+
+# ------------------------------------------------------------------ 2. warmup must be a boolean
+@pytest.mark.parametrize("value", ["false", "False", 0, 1, None, "no"])
+def test_warmup_option_must_be_a_boolean(env, venv, value):
+    msg = rf"reset option warmup = {value!r} must be a boolean \(True or False\), got {type(value).__name__}"
+    with pytest.raises(ValueError, match=msg):
+        env.reset(seed=0, options={"warmup": value})
+    with pytest.raises(ValueError, match=msg):
+        venv.reset(seed=0, options={"warmup": value})
+
+
+def test_warmup_option_accepts_python_and_numpy_booleans(env, venv):
+    for v in (False, np.bool_(False)):
+        _, info = env.reset(seed=0, options={"warmup": v})
+        assert info["warmup_status"] == "steady" and info["warmup_time"] == 0.0
+        _, infos = venv.reset(seed=0, options={"warmup": v})
+        assert list(infos["warmup_status"]) == ["steady", "steady"]
+
+
+# ------------------------------------------------------------------ 5. YAML syntax errors
+BROKEN_YAML = "bit:\n  radius: 0.1\n  blades: [4\nrock:\n  mu: 0.5\n"
+
+
+def test_yaml_syntax_error_is_a_config_error_with_file_line_column(tmp_path):
+    p = tmp_path / "broken.yaml"
+    p.write_text(BROKEN_YAML)
+    with pytest.raises(ConfigError, match=r"broken\.yaml', line 4, column 5: invalid YAML"):
+        load_config(p)
+    with pytest.raises(ConfigError, match=r"broken\.yaml', line 4, column 5: invalid YAML"):
+        gym.make("DrillString-v0", config=str(p))
+
+
+def test_yaml_syntax_error_in_the_clis(tmp_path, capsys):
+    from drill_env import modes, simulate
+
+    p = tmp_path / "broken.yaml"
+    p.write_text(BROKEN_YAML)
+    assert simulate.main(["--config", str(p), "--duration", "1", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "broken.yaml', line 4, column 5: invalid YAML" in err and "Traceback" not in err
+    assert modes.main(["--config", str(p)]) == 2
+    assert "broken.yaml', line 4, column 5: invalid YAML" in capsys.readouterr().err
+    assert not (tmp_path / "r.npz").exists()
+
+
+# ------------------------------------------------------------------ 6. step before reset
+def test_step_before_reset_raw_env():
+    e = DrillStringEnv(model="lumped")
+    with pytest.raises(ResetNeeded, match=r"step\(\) was called before reset\(\)"):
+        e.step(np.zeros(2, np.float32))
+    e.reset(seed=0)
+    e.step(np.zeros(2, np.float32))
+
+
+def test_step_before_reset_batched_env():
+    v = DrillStringVectorEnv(2, model="lumped")
+    with pytest.raises(ResetNeeded, match=r"step\(\) was called before reset\(\)"):
+        v.step(np.zeros((2, 2), np.float32))
+    v.reset(seed=0)
+    v.step(np.zeros((2, 2), np.float32))
+
+
+def test_step_before_reset_sb3_adapter():
+    pytest.importorskip("stable_baselines3")
+    from drill_env.sb3 import make_sb3_vec_env
+
+    venv = make_sb3_vec_env(LUMPED, num_envs=2, seed=0)
+    with pytest.raises(ResetNeeded, match=r"step\(\) was called before reset\(\)"):
+        venv.step(np.zeros((2, 2), np.float32))
+    venv.reset()
+    venv.step(np.zeros((2, 2), np.float32))
+
+
+# ------------------------------------------------------------------ 11. smaller gaps: env and config values
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"w_rop": float("inf")}, r"w_rop: Input should be a finite number; got inf \(valid range: >= 0\)"),
+        ({"rpm_band": float("nan")}, r"rpm_band: Input should be a finite number; got nan \(valid range: > 0 and <= 200\)"),
+        ({"warmup_attempts": True}, r"warmup_attempts: a number is needed, not a boolean; got True \(valid range: >= 1 and <= 1000\)"),
+        ({"rpm_rate": 2e4}, r"rpm_rate: .*; got 20000.0 \(valid range: > 0 and <= 10000\)"),
+    ],
+)
+def test_env_options_finite_and_not_boolean(kwargs, match):
+    with pytest.raises(ConfigError, match=match):
+        gym.make(LUMPED, **kwargs)
+
+
+@pytest.mark.parametrize(
+    "yaml_text, match",
+    [
+        ("bit:\n  blades: true\n", r"bit\.blades: a number is needed, not a boolean; got True \(valid range: >= 1 and <= 64\)"),
+        ("material:\n  G: .inf\n", r"material\.G: Input should be a finite number; got inf \(valid range: > 0\)"),
+        ("operation:\n  rpm: .nan\n", r"operation\.rpm: Input should be a finite number; got nan \(valid range: > 0 and <= 1000\)"),
+        ("rock:\n  mu: .nan\n", r"rock\.mu: Input should be a finite number; got nan \(valid range: >= 0\)"),
+        ("operation:\n  rpm: 2000\n", r"operation\.rpm: .*; got 2000 \(valid range: > 0 and <= 1000\)"),
+        ("string:\n  sections:\n  - {length: 10, r_outer: 0.1, r_inner: 0.05, elements: true}\n",
+         r"string\.sections\.0\.elements: a number is needed, not a boolean; got True \(valid range: >= 1 and <= 10000\)"),
+    ],
+)
+def test_config_values_finite_not_boolean_whole_range(tmp_path, yaml_text, match):
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml_text)
+    with pytest.raises(ConfigError, match=match):
+        load_config(p)
+
+
+@pytest.mark.parametrize(
+    "action, match",
+    [
+        (["a", "b"], r"the entries of the action must be numbers \(shape \(2,\)\), got \['a', 'b'\]"),
+        ([1.0, 2.0, 3.0], r"action must have shape \(2,\), got shape \(3,\)"),
+    ],
+)
+def test_action_errors_say_what_is_wrong(env, action, match):
+    env.reset(seed=0, options={"warmup": False})
+    with pytest.raises(ValueError, match=match):
+        env.step(action)
+
+
+def test_batched_action_errors_say_what_is_wrong(venv):
+    venv.reset(seed=0, options={"warmup": False})
+    with pytest.raises(ValueError, match=r"the entries of the actions must be numbers \(shape \(2, 2\)\), got \[\['a', 'b'\], \['c', 'd'\]\]"):
+        venv.step([["a", "b"], ["c", "d"]])
+    with pytest.raises(ValueError, match=r"actions must have shape \(2, 2\), got shape \(3,\)"):
+        venv.step([0.0, 0.0, 0.0])
