@@ -40,8 +40,13 @@ def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S)
 
 
 def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
-    """Frequency [Hz] of the largest peak of the Hann-windowed spectrum of ``x`` (mean removed),
-    refined by parabolic interpolation of the log-spectrum around the peak bin."""
+    """Frequency [Hz] of the largest peak of the Hann-windowed spectrum of ``x`` (mean removed).
+
+    The peak bin is refined by parabolic interpolation of the log-spectrum only where it is a true
+    local maximum between two nonzero bins (not the first bin above 0 Hz, whose neighbour is the
+    mean's bin), and the refinement stays within half a bin of it, so the result is never below
+    0 Hz nor further than half a bin from the largest bin.
+    """
     t = np.asarray(t, float)
     x = np.asarray(x, float)
     if x.size < 8:
@@ -51,10 +56,11 @@ def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
     P = np.abs(np.fft.rfft(y)) ** 2
     f = np.fft.rfftfreq(x.size, dt)
     k = int(np.argmax(P[1:]) + 1)
-    if 1 <= k < P.size - 1 and P[k - 1] > 0 and P[k + 1] > 0 and P[k] > 0:
+    if 2 <= k < P.size - 1 and P[k - 1] > 0 and P[k + 1] > 0 and P[k] >= P[k - 1] and P[k] >= P[k + 1]:
         a, b, c = np.log(P[k - 1]), np.log(P[k]), np.log(P[k + 1])
         den = a - 2 * b + c
-        shift = 0.5 * (a - c) / den if den != 0 else 0.0
+        shift = 0.5 * (a - c) / den if den < 0 else 0.0
+        shift = min(0.5, max(-0.5, shift))
         return float(f[k] + shift * (f[1] - f[0]))
     return float(f[k])
 

@@ -187,3 +187,28 @@ def test_batched_action_errors_say_what_is_wrong(venv):
         venv.step([["a", "b"], ["c", "d"]])
     with pytest.raises(ValueError, match=r"actions must have shape \(2, 2\), got shape \(3,\)"):
         venv.step([0.0, 0.0, 0.0])
+
+
+# ------------------------------------------------------------------ 11. dominant frequency never negative
+@pytest.mark.parametrize("n, seed", [(8, None), (64, 71), (200, 205)])
+def test_dominant_frequency_is_refined_only_at_a_local_maximum(n, seed):
+    from drill_env.metrics import dominant_frequency
+
+    t = np.arange(n) * (0.5 if seed is None else 0.1)
+    if seed is None:  # largest bin above 0 Hz next to the mean's bin: refining it ran to -414 Hz
+        x = np.array([-1.825, 0.032, -0.801, -0.059, 0.12, -0.213, -0.027, -0.504])
+    else:  # random walks whose largest bin is the first one
+        x = np.random.default_rng(seed).standard_normal(n).cumsum()
+    df = 1.0 / (n * (t[1] - t[0]))
+    f = dominant_frequency(t, x)
+    assert f >= 0.0
+    k = round(f / df)
+    assert abs(f - k * df) <= 0.5 * df + 1e-12  # within half a bin of a bin
+
+
+def test_dominant_frequency_still_refines_a_true_peak():
+    from drill_env.metrics import dominant_frequency
+
+    t = np.arange(0, 100, 0.01)
+    for f0 in (0.447, 0.52, 3.1):
+        assert dominant_frequency(t, np.sin(2 * np.pi * f0 * t)) == pytest.approx(f0, abs=0.002)
