@@ -16,6 +16,7 @@ import sys
 import numpy as np
 from scipy.optimize import brentq
 
+from ._cli import HelpFormatter
 from .config import ConfigError, DrillConfig, load_config
 from .fem import natural_frequencies
 
@@ -85,18 +86,25 @@ def uniform_dispersion_frequencies(n_elements: int, length: float, wave_speed: f
     return np.sqrt(w2) / (2 * math.pi)
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m drill_env.modes",
         description="Print the natural frequencies [Hz] of the drillstring's finite-element model.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--config", default=None, help="YAML configuration (default: the paper case)")
     p.add_argument("--json", action="store_true", help='print {"axial_hz": [...], "torsional_hz": [...]}')
-    p.add_argument("--mass", choices=["consistent", "lumped"], default="consistent", help="element mass matrix")
+    p.add_argument("--mass", choices=["consistent", "lumped"], default=None,
+                   help="element mass matrix of the finite-element model (default: consistent)")
     p.add_argument("--n", type=int, default=6, help="number of modes of each kind")
-    p.add_argument("--model", choices=["fe", "lumped"], default=None, help="finite-element or lumped 2-DOF model")
-    p.add_argument("--exact", action="store_true", help="also print the exact continuum frequencies")
+    p.add_argument("--model", choices=["fe", "lumped"], default=None, help="finite-element or lumped 2-DOF model (default: from the config)")
+    p.add_argument("--exact", action="store_true",
+                   help="also print the exact continuum frequencies (finite-element model with the imposed rig only)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = _parser()
     args = p.parse_args(argv)
     if args.n < 1:
         print("error: --n must be at least 1", file=sys.stderr)
@@ -106,17 +114,28 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    model = args.model or cfg.model
+    if model == "lumped" and args.mass is not None:
+        p.error(f"--mass {args.mass} chooses the mass matrix of the finite-element model, and the lumped 2-DOF model has none "
+                f"(--mass is valid with the model fe only; the model here is 'lumped')")
+    if args.exact and model != "fe":
+        p.error("--exact compares the finite-element model with the exact continuum; it needs the finite-element model "
+                f"(valid: --model fe; the model here is {model!r})")
+    if args.exact and cfg.top.mode != "imposed":
+        p.error(f"--exact needs the rig fixed in torsion (valid: top.mode = 'imposed'; this configuration has top.mode = "
+                f"{cfg.top.mode!r}, whose top-drive inertia the continuum solution does not model)")
+    args.mass = args.mass or "consistent"
     fr = natural_frequencies(cfg, mass=args.mass, kind=args.model)
     out = {k: [round(float(x), 6) for x in v[: args.n]] for k, v in fr.items()}
-    exact_ok = args.exact and (args.model or cfg.model) == "fe" and cfg.top.mode == "imposed"
+    exact_ok = args.exact
     if exact_ok:
         out["exact_axial_hz"] = [round(float(x), 6) for x in continuum_frequencies(cfg, "axial", args.n)]
         out["exact_torsional_hz"] = [round(float(x), 6) for x in continuum_frequencies(cfg, "torsional", args.n)]
     if args.json:
         print(json.dumps(out))
         return 0
-    label = "finite-element" if (args.model or cfg.model) == "fe" else "lumped 2-DOF"
-    print(f"{label} model, {args.mass} mass; axial free-free (rigid-body mode omitted), torsion "
+    label = f"finite-element model, {args.mass} mass" if model == "fe" else "lumped 2-DOF model"
+    print(f"{label}; axial free-free (rigid-body mode omitted), torsion "
           f"{'fixed at the rig' if cfg.top.mode == 'imposed' else 'with the top-drive inertia'}, free at the bit")
     for kind in ("axial", "torsional"):
         vals = out[f"{kind}_hz"]

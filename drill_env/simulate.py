@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from . import integrator as ig
+from ._cli import HelpFormatter, figure_problem, output_file_problem
 from .config import ConfigError, DrillConfig, load_config
 from .metrics import series_metrics
 from .system import DrillSystem, rad_to_rpm, rpm_to_rad
@@ -89,8 +90,13 @@ class SimulationResult:
         out["status"] = self.status
         return out
 
-    def save(self, path: str | Path) -> None:
-        """Write the arrays, the status and the settings (``meta``, JSON) to an ``.npz`` file."""
+    def save(self, path: str | Path) -> Path:
+        """Write the arrays, the status and the settings (``meta``, JSON) to an ``.npz`` file.
+
+        Returns the path written: NumPy adds ``.npz`` to a name without it."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")
         np.savez_compressed(
             path,
             **self.series,
@@ -100,6 +106,7 @@ class SimulationResult:
             meta=np.array(json.dumps(self.meta)),
             units=np.array(json.dumps(UNITS)),
         )
+        return path
 
     @classmethod
     def load(cls, path: str | Path) -> "SimulationResult":
@@ -143,6 +150,12 @@ def simulate(
     progress: show a progress bar.
     track_energy: also accumulate the energy balance (``result.energy``).
     """
+    cfg, sys_, every = _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy)
+    return _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy)
+
+
+def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy):
+    """Validate every input of :func:`simulate` and build the system (cheap; nothing is simulated)."""
     cfg = config if isinstance(config, DrillConfig) else load_config(config)
     overrides = {}
     if wob_kn is not None:
@@ -159,6 +172,13 @@ def simulate(
         raise ValueError(f"duration = {duration} s must be a positive finite number (valid range: > 0)")
     if not math.isfinite(perturbation):
         raise ValueError(f"perturbation = {perturbation} rad must be finite")
+    if not (isinstance(sample_dt, (int, float)) and math.isfinite(sample_dt) and sample_dt > 0):
+        raise ValueError(f"sample_dt = {sample_dt} s must be a positive finite number (valid range: > 0)")
+    if sample_dt > duration / 2:
+        raise ValueError(
+            f"sample_dt = {sample_dt:g} s is too long for duration = {duration:g} s: the run would hold fewer than "
+            f"two samples (valid range: dt <= sample_dt <= duration / 2 = {duration / 2:g} s)"
+        )
     sys_ = DrillSystem(cfg, track_energy=track_energy)
     dt = sys_.dt
     every = int(round(sample_dt / dt))
@@ -167,6 +187,12 @@ def simulate(
             f"sample_dt = {sample_dt} s must be a whole multiple of the step dt = {dt} s "
             f"(valid: sample_dt = k dt, k >= 1)"
         )
+    return cfg, sys_, every
+
+
+def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy) -> SimulationResult:
+    """Simulate a system prepared by :func:`_setup`."""
+    dt = sys_.dt
     wob = cfg.operation.wob_kn * 1e3
     omega = rpm_to_rad(cfg.operation.rpm)
     st = sys_.reset_steady(wob, omega, perturbation)
@@ -247,7 +273,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m drill_env.simulate",
         description="Simulate the drillstring at constant weight-on-bit and rotary speed and save the time series.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--config", default=None, help="YAML configuration (default: the paper case, configs/paper.yaml)")
     p.add_argument("--wob", type=float, default=None, help="weight-on-bit W_0 [kN] (default: from the config)")
@@ -257,29 +283,35 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--sample-dt", type=float, default=0.01, help="output sampling interval [s], a multiple of dt")
     p.add_argument("--model", choices=["fe", "lumped"], default=None, help="finite-element or lumped 2-DOF model")
     p.add_argument("--perturbation", type=float, default=DEFAULT_PERTURBATION, help="initial first-torsional-mode perturbation [rad of bit rotation]")
-    p.add_argument("--out", default="run.npz", help="output .npz file")
-    p.add_argument("--plot", default=None, help="also draw the time traces and spectrograms to this image")
+    p.add_argument("--out", default="run.npz", help="output file; its name must end in .npz")
+    p.add_argument("--plot", default=None, help="also draw the time traces and spectrograms to this image (format from the extension: .png, .pdf, .svg, ...)")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
     try:
-        res = simulate(
-            args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
-            args.perturbation, progress=not args.no_progress,
-        )
+        cfg, sys_, every = _setup(args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
+                                  args.perturbation, False)
     except (ConfigError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    res.save(args.out)
+    # the outputs must be writable before anything is simulated
+    if Path(args.out).suffix != ".npz":
+        parser.error(f"--out {args.out!r} must be a file name ending in .npz (NumPy would write {args.out}.npz)")
+    problem = output_file_problem(args.out, "--out") or (figure_problem(args.plot, "--plot") if args.plot else None)
+    if problem:
+        parser.error(problem)
+    res = _run(cfg, sys_, every, args.duration, args.sample_dt, args.perturbation, not args.no_progress, False)
+    written = res.save(args.out)
     m = res.metrics(t_from=min(res.end_time / 2, max(0.0, res.end_time - 200.0)))
     if res.bounced:
         print(f"warning: the bit bounced (depth of cut < 0) at t = {res.end_time:.3f} s; the run stopped there "
-              f"and {args.out} holds the samples up to that time", file=sys.stderr)
-    print(f"wrote {args.out}: {res.series['t'].size} samples, status {res.status}, end {res.end_time:.2f} s")
-    if m:
+              f"and {written} holds the samples up to that time", file=sys.stderr)
+    print(f"wrote {written}: {res.series['t'].size} samples, status {res.status}, end {res.end_time:.2f} s")
+    if "onset_s" in m:  # fewer than two samples (a bounce right at the start): no metrics
         onset = m["onset_s"]
         print(
             f"second half: stick-slip index {m['stick_slip_index']:.3f} (max-min)/(2 mean) over 20 s windows, "
@@ -287,9 +319,11 @@ def main(argv: list[str] | None = None) -> int:
             f"dominant {m['dominant_frequency_hz']:.3f} Hz, ROP {m['rop_m_per_h']:.2f} m/h, "
             f"first stick {'none' if onset is None else f'{onset:.1f} s'}"
         )
-    if args.plot:
+    if args.plot and res.series["t"].size >= 4:
         res.plot(args.plot)
         print(f"wrote {args.plot}")
+    elif args.plot:
+        print(f"warning: no plot: the run holds {res.series['t'].size} samples (a plot needs 4)", file=sys.stderr)
     return 0
 
 

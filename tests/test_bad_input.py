@@ -212,3 +212,117 @@ def test_dominant_frequency_still_refines_a_true_peak():
     t = np.arange(0, 100, 0.01)
     for f0 in (0.447, 0.52, 3.1):
         assert dominant_frequency(t, np.sin(2 * np.pi * f0 * t)) == pytest.approx(f0, abs=0.002)
+
+
+# ------------------------------------------------------------------ 7. sample interval longer than the run
+def test_simulate_refuses_a_sample_interval_longer_than_the_run(tmp_path, capsys):
+    from drill_env import simulate as sim
+
+    with pytest.raises(ValueError, match=r"sample_dt = 10 s is too long for duration = 5 s: .*valid range: dt <= sample_dt <= duration / 2 = 2.5 s"):
+        sim.simulate(model="lumped", duration=5.0, sample_dt=10.0)
+    out = tmp_path / "r.npz"
+    assert sim.main(["--model", "lumped", "--sample-dt", "10", "--duration", "5", "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "sample_dt = 10 s is too long for duration = 5 s" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------ 8./9. simulate outputs checked before simulating
+@pytest.fixture
+def no_simulation(monkeypatch):
+    from drill_env import simulate as sim
+
+    def fail(*a, **k):
+        raise AssertionError("simulated although the output cannot be saved")
+
+    monkeypatch.setattr(sim, "_run", fail)
+    return sim
+
+
+def _cli_error(capsys, fn, argv) -> str:
+    with pytest.raises(SystemExit) as exc:
+        fn(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize(
+    "extra, msg",
+    [
+        (["--out", "/proc/x.npz"], "--out '/proc/x.npz' cannot be written"),
+        (["--out", "/nonexistent_dir_12/x.npz"], "--out '/nonexistent_dir_12/x.npz': the directory '/nonexistent_dir_12' does not exist"),
+        (["--out", "x.txt"], "--out 'x.txt' must be a file name ending in .npz (NumPy would write x.txt.npz)"),
+        (["--plot", "x.xyz"], "--plot 'x.xyz': figure format 'xyz' is not supported (valid: "),
+        (["--plot", "noext"], "--plot 'noext' has no file extension"),
+        (["--plot", "/proc/x.png"], "--plot '/proc/x.png' cannot be written"),
+    ],
+)
+def test_simulate_checks_outputs_before_simulating(tmp_path, capsys, no_simulation, extra, msg):
+    argv = ["--model", "lumped", "--duration", "1", "--out", str(tmp_path / "r.npz"), "--no-progress"] + extra
+    err = _cli_error(capsys, no_simulation.main, argv)
+    assert msg in err, err
+    if "figure format" in msg:
+        assert ".png" in err and ".pdf" in err
+    assert not (tmp_path / "r.npz").exists()
+
+
+def test_simulate_out_directory_is_refused(tmp_path, capsys, no_simulation):
+    d = tmp_path / "d.npz"
+    d.mkdir()
+    err = _cli_error(capsys, no_simulation.main, ["--model", "lumped", "--duration", "1", "--out", str(d), "--no-progress"])
+    assert f"--out {str(d)!r} is a directory; give a file name" in err
+
+
+def test_simulate_prints_the_path_it_wrote(tmp_path, capsys):
+    from drill_env import simulate as sim
+
+    out = tmp_path / "r.npz"
+    assert sim.main(["--model", "lumped", "--duration", "2", "--out", str(out), "--no-progress"]) == 0
+    assert f"wrote {out}:" in capsys.readouterr().out and out.is_file()
+    res = sim.simulate(model="lumped", duration=1.0)
+    assert res.save(tmp_path / "plain") == tmp_path / "plain.npz" and (tmp_path / "plain.npz").is_file()
+
+
+# ------------------------------------------------------------------ 11. each default printed once in --help
+@pytest.mark.parametrize("module", ["simulate", "modes", "sweep"])
+def test_help_prints_each_default_once(module, capsys):
+    import importlib
+
+    mod = importlib.import_module(f"drill_env.{module}")
+    parser = mod._parser()
+    fmt = parser.formatter_class(parser.prog)
+    for action in parser._actions:
+        h = fmt._get_help_string(action) or ""
+        assert h.count("(default:") <= 1, (action.option_strings, h)
+    with pytest.raises(SystemExit):
+        mod.main(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "(default: None)" not in text and "--config" in text
+
+
+# ------------------------------------------------------------------ 11. modes: --exact and --mass are not ignored
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["--model", "lumped", "--exact"], "--exact compares the finite-element model with the exact continuum; it needs the finite-element model (valid: --model fe; the model here is 'lumped')"),
+        (["--model", "lumped", "--mass", "lumped"], "--mass lumped chooses the mass matrix of the finite-element model"),
+        (["--model", "lumped", "--mass", "consistent"], "--mass is valid with the model fe only"),
+    ],
+)
+def test_modes_refuses_options_it_would_ignore(capsys, argv, msg):
+    from drill_env import modes
+
+    assert msg in _cli_error(capsys, modes.main, argv)
+
+
+def test_modes_exact_needs_the_imposed_rig(tmp_path, capsys):
+    from drill_env import modes
+
+    p = tmp_path / "td.yaml"
+    p.write_text("top:\n  mode: top_drive\n")
+    err = _cli_error(capsys, modes.main, ["--config", str(p), "--exact"])
+    assert "--exact needs the rig fixed in torsion (valid: top.mode = 'imposed'; this configuration has top.mode = 'top_drive'" in err
+    assert modes.main(["--model", "lumped", "--json"]) == 0  # the lumped model alone is fine
+    assert modes.main(["--mass", "lumped", "--json", "--n", "2"]) == 0
