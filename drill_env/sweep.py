@@ -48,12 +48,15 @@ and 0 otherwise (:func:`stick_slip_indicator`).
 
 Resume: each finished cell is appended (one JSON object a line) to the checkpoint
 ``OUT.partial.jsonl``, whose first line holds the settings. A restarted sweep reads the
-checkpoint and any existing ``OUT`` and skips every cell whose parameter values match one already
-computed, provided the settings (configuration after ``--model``, duration, perturbation,
-sampling, controller, drill-env version; the grid itself may differ, so a grid can be extended)
-match (also :func:`code_fingerprint`, a hash of the simulation modules, so that cells computed by
-different physics code are never mixed); otherwise it refuses, naming what differs
-(``--restart`` discards the old results).
+checkpoint and any existing ``OUT`` and skips every cell already computed. A cell is identified
+by the configuration it runs (:func:`cell_physics`: the base configuration with the cell's swept
+values set), so a value is the same physics whether it comes from ``--config``, from a one-value
+``--param`` or from a swept axis. The settings common to all cells (model, duration,
+perturbation, sampling, controller, drill-env version and :func:`code_fingerprint`, a hash of the
+simulation modules, so that cells computed by different physics code are never mixed) must match,
+and every finished cell must be a cell of the new grid: the grid may be extended, but a smaller or
+shifted grid, or other physics (through ``--config`` or ``--param``), would drop finished cells
+from ``OUT``, so the sweep refuses, naming what differs; ``--restart`` discards the old results.
 ``OUT`` is rewritten atomically when the sweep finishes and the checkpoint is then removed.
 
 Backends (``--backend``): ``local`` (default), a :class:`concurrent.futures.ProcessPoolExecutor`
@@ -89,6 +92,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 # inherit this environment; the kernels are imported lazily, after this line)
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "drill_env_numba_cache"))
 
+from ._cli import HelpFormatter, figure_problem, output_file_problem  # noqa: E402
 from .config import ConfigError, DrillConfig, load_config  # noqa: E402
 
 __all__ = [
@@ -106,6 +110,7 @@ __all__ = [
     "run_cell",
     "run_cells",
     "cell_key",
+    "cell_physics",
     "checkpoint_path",
     "code_fingerprint",
     "stick_slip_indicator",
@@ -120,6 +125,7 @@ FORMAT = "drill_env.sweep/1"
 DEFAULT_DURATION = 400.0  # s: the paper-case trend is settled (first sticks at 36-96 s; metrics over 200-400 s)
 T_FROM_FRACTION = 0.5  # metrics over the second half of the simulated time
 AXIS_ALIASES = {"wob": "operation.wob_kn", "rpm": "operation.rpm"}
+AXIS_ALIASES_INV = {v: k for k, v in AXIS_ALIASES.items()}
 # --metric name -> cell key
 METRICS = {
     "stick_slip_index": "stick_slip_index",
@@ -628,16 +634,35 @@ def cell_key(params: Mapping[str, Any]) -> str:
     return json.dumps({k: params[k] for k in sorted(params)}, sort_keys=True)
 
 
+def cell_physics(config: Mapping, params: Mapping[str, Any]) -> dict:
+    """The configuration a cell runs, as plain data: the sweep's base ``config`` (``to_dict()``
+    form) with the cell's swept values set. Two cells are the same computation when this (and the
+    settings other than the grid) agree, whether a value came from ``--config``, from a one-value
+    ``--param`` or from a swept axis."""
+    from .config import set_path
+
+    d = json.loads(json.dumps(config, default=_json_default))
+    for path, v in params.items():
+        set_path(d, path, v)
+    return d
+
+
+def _physics_key(config: Mapping, params: Mapping[str, Any]) -> str:
+    return json.dumps(cell_physics(config, params), sort_keys=True, default=_json_default)
+
+
+def _config_diffs(old: Mapping, new: Mapping) -> list[str]:
+    a, b = _leaf_values(old), _leaf_values(new)
+    return [f"config {p}: {a.get(p)!r} before, {b.get(p)!r} now" for p in sorted(set(a) | set(b)) if a.get(p) != b.get(p)]
+
+
 def _compare_settings(old: Mapping, new: Mapping) -> list[str]:
+    """Differences of the settings that apply to every cell (duration, sampling, controller, code,
+    ...). The grid and the configuration are compared cell by cell (:func:`cell_physics`)."""
     diffs = []
-    keys = sorted((set(old) | set(new)) - {"axes"})
+    keys = sorted((set(old) | set(new)) - {"axes", "config"})
     for k in keys:
-        if k == "config" and k in old and k in new:
-            a, b = _leaf_values(old[k]), _leaf_values(new[k])
-            for p in sorted(set(a) | set(b)):
-                if a.get(p) != b.get(p):
-                    diffs.append(f"config {p}: {a.get(p)!r} before, {b.get(p)!r} now")
-        elif old.get(k) != new.get(k):
+        if old.get(k) != new.get(k):
             why = " (the simulation code changed since)" if k == "code_fingerprint" else ""
             diffs.append(f"{k}: {old.get(k)!r} before, {new.get(k)!r} now{why}")
     return diffs
@@ -662,9 +687,17 @@ def checkpoint_path(out: str | Path) -> Path:
     return out.with_name(out.name + ".partial.jsonl")
 
 
-def _load_previous(out: Path, settings: Mapping) -> dict[str, dict]:
-    """Cells already computed under the same settings, by :func:`cell_key`."""
-    done: dict[str, dict] = {}
+def _fmt_params(params: Mapping[str, Any]) -> str:
+    return ", ".join(f"{AXIS_ALIASES_INV.get(k, k)}={v!r}" for k, v in params.items()) or "(no swept values)"
+
+
+def _load_previous(out: Path, settings: Mapping, tasks: Sequence[Mapping]) -> dict[str, dict]:
+    """Finished cells of ``OUT`` and its checkpoint that this grid runs again, by physics key.
+
+    Refuses (:class:`SweepError`) when the settings common to all cells differ, or when a finished
+    cell is not in this grid (a smaller or shifted grid, or other physics through ``--config`` or a
+    one-value ``--param``): the new ``OUT`` would drop it, so ``--restart`` must say so.
+    """
     sources = []
     if out.exists():
         try:
@@ -688,6 +721,12 @@ def _load_previous(out: Path, settings: Mapping) -> dict[str, dict]:
             except ValueError:
                 continue  # a line cut short by the interruption
         sources.append((ck, old, cells))
+    if not sources:
+        return {}
+    new_config = settings["config"]
+    wanted = {_physics_key(new_config, t["params"]) for t in tasks}
+    done: dict[str, dict] = {}
+    dropped: list[tuple[Path, dict, dict]] = []  # (source, cell, its physics)
     for path, old, cells in sources:
         if old.get("format") != FORMAT:
             raise SweepError(f"refusing to resume from {path}: format {old.get('format')!r}, expected {FORMAT!r}; pass --restart to start over")
@@ -698,8 +737,34 @@ def _load_previous(out: Path, settings: Mapping) -> dict[str, dict]:
                 f"{'; ...' if len(diffs) > 6 else ''}). Use another --out, or --restart to discard the old results"
             )
         for c in cells:
-            if isinstance(c, dict) and c.get("status") in DONE_STATUSES and isinstance(c.get("params"), dict):
-                done[cell_key(c["params"])] = c
+            if not (isinstance(c, dict) and c.get("status") in DONE_STATUSES and isinstance(c.get("params"), dict)):
+                continue
+            try:
+                phys = cell_physics(old.get("config") or {}, c["params"])
+            except (ConfigError, ValueError, IndexError, TypeError):
+                phys = {"params": c["params"]}  # not comparable: counts as a cell this grid does not hold
+            key = json.dumps(phys, sort_keys=True, default=_json_default)
+            if key in wanted:
+                done[key] = c
+            elif key not in done:
+                dropped.append((path, c, phys))
+    dropped = [d for d in dropped if json.dumps(d[2], sort_keys=True, default=_json_default) not in done]
+    if dropped:
+        path, cell, phys = dropped[0]
+        # what separates the first of them from the nearest cell of this grid
+        best: list[str] | None = None
+        for t in tasks:
+            dd = _config_diffs(phys, cell_physics(new_config, t["params"]))
+            if best is None or len(dd) < len(best):
+                best = dd
+        why = f" (the nearest cell of this grid differs in {'; '.join((best or [])[:4])})" if best else ""
+        n = len({json.dumps(d[2], sort_keys=True, default=_json_default) for d in dropped})
+        raise SweepError(
+            f"refusing to resume from {path}: it holds {n} finished cell{'s' if n != 1 else ''} that this grid does not "
+            f"contain, which the new {out.name} would drop; e.g. {_fmt_params(cell['params'])}{why}. A physics change "
+            f"(--config or a one-value --param) makes every old cell a different one. Rerun with a grid that "
+            f"contains them, use another --out, or pass --restart to discard them"
+        )
     return done
 
 
@@ -826,6 +891,11 @@ def sweep(
     every = round(sample_dt / base.numerics.dt)
     if every < 1 or abs(every * base.numerics.dt - sample_dt) > 1e-9 * max(sample_dt, 1.0):
         raise SweepError(f"sample_dt = {sample_dt} s must be a whole multiple of the step numerics.dt = {base.numerics.dt} s")
+    if sample_dt > duration / 2:
+        raise SweepError(
+            f"sample_dt = {sample_dt:g} s is too long for duration = {duration:g} s: a cell would hold fewer than two "
+            f"samples (valid range: numerics.dt <= sample_dt <= duration / 2 = {duration / 2:g} s)"
+        )
     if backend not in ("local", "ray"):
         raise SweepError(f"backend = {backend!r}: choose local or ray")
     if workers is not None and workers < 1:
@@ -890,6 +960,9 @@ def sweep(
     ck = None
     if out is not None:
         out = Path(out)
+        problem = output_file_problem(out, "out", make_parents=True)
+        if problem:
+            raise SweepError(problem)
         out.parent.mkdir(parents=True, exist_ok=True)
         ck = checkpoint_path(out)
         if restart:
@@ -897,15 +970,16 @@ def sweep(
                 if p.exists():
                     p.unlink()
         else:
-            done = _load_previous(out, settings)
+            done = _load_previous(out, settings, tasks)
     by_index = {c["index"]: c for c in cells}
     todo = []
     resumed = 0
     for t in tasks:
-        old = done.get(cell_key(t["params"]))
+        old = done.get(_physics_key(settings["config"], t["params"])) if done else None
         if old is not None:
             rec = dict(old)
             rec["index"] = t["index"]
+            rec["params"] = dict(t["params"])  # the old cell, placed in this grid (its axes may differ)
             by_index[t["index"]] = rec
             resumed += 1
         else:
@@ -1147,14 +1221,7 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
 
 
 # ============================================================================ command line
-class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
-    """Show a default only where it says something (not None/False/[]) and the help does not."""
-
-    def _get_help_string(self, action):
-        h = action.help or ""
-        if "default" in h or action.default in (None, False, [], argparse.SUPPRESS):
-            return h
-        return super()._get_help_string(action)
+_HelpFormatter = HelpFormatter  # shared with the other command lines (drill_env._cli)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -1175,7 +1242,9 @@ def _parser() -> argparse.ArgumentParser:
             "not above W_fs = a l sigma = 7.776 kN in the paper case; not run) | error (retried on "
             "resume). Map boundary: the 0.5 contour of [stuck_fraction > 0 or bounced]. Resume: rerun "
             "the same command; finished cells are kept in OUT.partial.jsonl (and OUT) and skipped if the "
-            "settings match. Controllers: " + ctrl + "."
+            "settings match. A cell is the configuration it runs, whether a value comes from --config or --param. "
+            "The grid may grow, but a run that would drop finished cells from OUT (a smaller or other grid, "
+            "other physics) is refused: pass --restart to discard them, or use another --out. Controllers: " + ctrl + "."
         ),
         formatter_class=_HelpFormatter,
     )
@@ -1198,7 +1267,9 @@ def _parser() -> argparse.ArgumentParser:
     x.add_argument("--workers", type=int, default=None, help="worker processes (local; default: all cores), CPUs of the local Ray instance, or max cells in flight on a Ray cluster (default: its CPUs)")
     x.add_argument("--ray-address", default=None, help="Ray cluster to connect to ('auto' or ray://host:10001; default: start a local instance)")
     x.add_argument("--ray-ship-code", action="store_true", help="send the drill_env package to the Ray workers (runtime_env py_modules) when the cluster does not have it installed")
-    x.add_argument("--restart", action="store_true", help="discard the results in OUT and its checkpoint instead of resuming")
+    x.add_argument("--restart", action="store_true",
+                   help="discard the results in OUT and its checkpoint instead of resuming (needed when the new grid "
+                        "or physics would drop finished cells of OUT)")
     x.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     o = p.add_argument_group("output")
     o.add_argument("--out", default="sweep.json", help="result JSON (checkpoint while running: OUT.partial.jsonl)")
@@ -1210,7 +1281,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr)
@@ -1231,6 +1303,10 @@ def main(argv: list[str] | None = None) -> int:
             swept = _swept(axes)
             if not 1 <= len(swept) <= 2 or not all(a.numeric for a in swept):
                 raise SweepError(f"--plot needs one or two numeric axes with several values; this grid has {len(swept)} ({', '.join(a.name for a in swept) or 'none'})")
+        # the outputs must be writable before any cell runs (OUT's directory is created if missing)
+        problem = output_file_problem(args.out, "--out", make_parents=True) or (figure_problem(args.plot, "--plot") if args.plot else None)
+        if problem:
+            parser.error(problem)
         res = sweep(
             base, axes, duration=args.duration, controller=args.controller, perturbation=args.perturbation,
             sample_dt=args.sample_dt, backend=args.backend, workers=args.workers, ray_address=args.ray_address,

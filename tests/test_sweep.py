@@ -238,3 +238,118 @@ def test_module_cli_help_and_run(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert [c["status"] for c in json.loads(out.read_text())["cells"]] == ["ok", "ok"]
+
+
+# ---------------------------------------------------------------------------- issue 12: resume never drops finished cells
+_RUN_CELL = sw.run_cell
+
+
+def _counting(monkeypatch):
+    real = _RUN_CELL
+    calls = []
+
+    def counting(task):
+        calls.append(dict(task["params"]))
+        return real(task)
+
+    monkeypatch.setattr(sw, "run_cell", counting)
+    return calls
+
+
+def test_smaller_or_other_grid_is_refused_not_dropped(tmp_path, monkeypatch):
+    out = tmp_path / "s.json"
+    six = sw.sweep(None, {"wob": "12.5,15,17", "rpm": "60,120"}, workers=1, out=out, **TINY_RUN)
+    assert len(json.loads(out.read_text())["cells"]) == 6
+    calls = _counting(monkeypatch)
+    with pytest.raises(sw.SweepError, match=r"refusing to resume from .*s\.json: it holds 5 finished cells that this grid does not "
+                                            r"contain, which the new s\.json would drop; .*pass --restart to discard them"):
+        sw.sweep(None, {"wob": "12.5", "rpm": "60"}, workers=1, out=out, **TINY_RUN)
+    with pytest.raises(sw.SweepError, match=r"finished cells that this grid does not contain.*nearest cell of this grid differs in config operation\.rpm: 120\.0 before, (60|180)\.0 now\)"):
+        sw.sweep(None, {"wob": "12.5,15,17", "rpm": "60,180"}, workers=1, out=out, **TINY_RUN)
+    assert calls == []
+    assert json.loads(out.read_text())["cells"] == six.cells  # nothing was lost
+    # a grid that contains them all is a resume; --restart starts over with the small grid
+    bigger = sw.sweep(None, {"wob": "12.5,15,17", "rpm": "60,120,180"}, workers=1, out=out, **TINY_RUN)
+    assert bigger.run["cells_resumed"] == 6 and len(calls) == 3
+    one = sw.sweep(None, {"wob": "12.5", "rpm": "60"}, workers=1, out=out, restart=True, **TINY_RUN)
+    assert len(json.loads(out.read_text())["cells"]) == 1 and one.run["cells_run"] == 1
+
+
+def _interrupt_after(monkeypatch, n):
+    real = _RUN_CELL
+    calls = []
+
+    def interrupted(task):
+        if len(calls) == n:
+            raise KeyboardInterrupt
+        calls.append(task["params"])
+        return real(task)
+
+    monkeypatch.setattr(sw, "run_cell", interrupted)
+
+
+def test_param_change_is_a_physics_change_like_config(tmp_path, monkeypatch, paper):
+    out = tmp_path / "p.json"
+    _interrupt_after(monkeypatch, 1)
+    with pytest.raises(KeyboardInterrupt):
+        sw.sweep(None, TINY, workers=1, out=out, **TINY_RUN)
+    ck = sw.checkpoint_path(out)
+    assert len(ck.read_text().splitlines()) == 2  # settings + the one finished cell
+    calls = _counting(monkeypatch)
+    msg = r"refusing to resume from .*p\.json\.partial\.jsonl: it holds 1 finished cell .*config rock\.mu: 0\.6 before, 0\.5 now"
+    # the same physics change, through a one-value --param or through the configuration: refused alike
+    with pytest.raises(sw.SweepError, match=msg):
+        sw.sweep(None, {**TINY, "rock.mu": "0.5"}, workers=1, out=out, **TINY_RUN)
+    with pytest.raises(sw.SweepError, match=msg):
+        sw.sweep(paper.replace(**{"rock.mu": 0.5}), TINY, workers=1, out=out, **TINY_RUN)
+    assert calls == [] and len(ck.read_text().splitlines()) == 2
+    # ... and the same physics, whichever way it is given, is reused: a one-value --param at the base value
+    res = sw.sweep(None, {**TINY, "rock.mu": "0.6"}, workers=1, out=out, **TINY_RUN)
+    assert res.run["cells_resumed"] == 1 and len(calls) == 3
+    assert all(c["params"]["rock.mu"] == 0.6 for c in res.cells)
+    # an axis that adds values keeps the old cells (rock.mu = 0.6) and runs only the new ones
+    calls.clear()
+    more = sw.sweep(None, {**TINY, "rock.mu": "0.5,0.6"}, workers=1, out=out, **TINY_RUN)
+    assert more.run["cells_resumed"] == 4 and len(calls) == 4 and all(c["rock.mu"] == 0.5 for c in calls)
+    # the --config route to rock.mu = 0.5 finds the cells the --param route computed
+    calls.clear()
+    out2 = tmp_path / "q.json"
+    sw.sweep(None, {**TINY, "rock.mu": "0.5"}, workers=1, out=out2, **TINY_RUN)
+    calls.clear()
+    again = sw.sweep(paper.replace(**{"rock.mu": 0.5}), TINY, workers=1, out=out2, **TINY_RUN)
+    assert calls == [] and again.run["cells_resumed"] == 4
+
+
+def test_sample_interval_longer_than_the_cells(tmp_path):
+    with pytest.raises(sw.SweepError, match=r"sample_dt = 20 s is too long for duration = 30 s: .*valid range: numerics\.dt <= sample_dt <= duration / 2 = 15 s"):
+        sw.sweep(None, {"wob": "12.5"}, sample_dt=20.0, **TINY_RUN)
+
+
+@pytest.mark.parametrize(
+    "extra, msg",
+    [
+        (["--out", "/proc/s.json"], "--out '/proc/s.json' cannot be written"),
+        (["--plot", "s.xyz"], "--plot 's.xyz': figure format 'xyz' is not supported (valid: "),
+        (["--plot", "/proc/s.png"], "--plot '/proc/s.png' cannot be written"),
+    ],
+)
+def test_cli_checks_outputs_before_running(tmp_path, monkeypatch, capsys, extra, msg):
+    def fail(task):
+        raise AssertionError("a cell ran although the output cannot be saved")
+
+    monkeypatch.setattr(sw, "run_cell", fail)
+    argv = ["--wob", "12.5,15", "--rpm", "60,120", "--model", "lumped", "--duration", "20", "--workers", "1",
+            "--out", str(tmp_path / "s.json"), "--no-progress"] + extra
+    with pytest.raises(SystemExit) as exc:
+        sw.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert msg in err and "Traceback" not in err, err
+    assert not (tmp_path / "s.json").exists()
+    with pytest.raises(sw.SweepError, match=r"out '/proc/s.json' cannot be written"):
+        sw.sweep(None, {"wob": "12.5"}, out="/proc/s.json", **TINY_RUN)
+
+
+def test_help_documents_the_resume_rule():
+    text = " ".join(sw._parser().format_help().split())
+    assert "would drop finished cells" in text and "--restart" in text and "whether a value comes from --config or --param" in text
