@@ -310,6 +310,9 @@ def evaluate(entries: Sequence[Entry], episodes: int = 20, seed: int = 0, settle
     """Run every entry on episodes seeded ``seed, seed + 1, …`` (paired) and collect the metrics."""
     if episodes < 1:
         raise ValueError(f"episodes = {episodes} must be at least 1")
+    if not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
+        raise ValueError(f"seed = {seed!r} must be a non-negative integer (episode i is reset with seed + i)")
+    _check_settle(settle, None)
     names = [e.name for e in entries]
     dup = {n for n in names if names.count(n) > 1}
     if dup:
@@ -320,6 +323,9 @@ def evaluate(entries: Sequence[Entry], episodes: int = 20, seed: int = 0, settle
         key = json.dumps([e.env_id, e.env_kwargs], sort_keys=True, default=str)
         if key not in envs:
             envs[key] = _make_env(e.env_id, e.env_kwargs)
+            steps = getattr(envs[key].spec, "max_episode_steps", None)
+            if steps:
+                _check_settle(settle, steps * float(envs[key].unwrapped.config.control_dt), f" of {e.name}")
         env = envs[key]
         pol = e.make(env)
         policies.append((e, env, pol))
@@ -506,16 +512,40 @@ def _jsonable(x):
 
 
 # ---------------------------------------------------------------------------------------- CLI
-def _parse_env_kwargs(text: str | None) -> dict:
+def _parse_env_kwargs(text: str | None, option: str = "--env-kwargs") -> dict:
     if not text:
         return {}
     try:
         v = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise ValueError(f"--env-kwargs must be a JSON object, e.g. '{{\"downhole\": false}}': {exc}") from None
+        raise ValueError(f"{option} must be a JSON object, e.g. '{{\"downhole\": false}}': {exc}") from None
     if not isinstance(v, dict):
-        raise ValueError(f"--env-kwargs must be a JSON object (a dict of env options), got {type(v).__name__}: {text}")
+        raise ValueError(f"{option} must be a JSON object (a dict of env options), got {type(v).__name__}: {text}")
     return v
+
+
+def episode_seconds(env_id: str, env_kwargs: Mapping[str, Any], control_dt: float) -> float | None:
+    """Length [s] of an episode of ``gym.make(env_id, **env_kwargs)``: its time limit times the
+    control interval (None without a time limit)."""
+    import gymnasium as gym
+
+    import drill_env  # noqa: F401  (registers the ids)
+
+    steps = env_kwargs.get("max_episode_steps")
+    if steps is None:
+        try:
+            steps = gym.spec(env_id).max_episode_steps
+        except gym.error.Error:
+            return None
+    return None if steps is None else float(steps) * float(control_dt)
+
+
+def _check_settle(settle: float, duration: float | None, where: str = "") -> None:
+    if not (math.isfinite(settle) and settle >= 0):
+        raise ValueError(f"settle = {settle:g} s must be a non-negative number of seconds (valid range: 0 <= settle < episode length)")
+    if duration is not None and settle >= duration:
+        raise ValueError(f"settle = {settle:g} s leaves nothing of the {duration:g} s episodes{where} to measure "
+                         f"(valid range: 0 <= settle < {duration:g} s)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -537,7 +567,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--algo", action="append", default=[], metavar="ALGO",
                    help="algorithm of --model (ppo, sac, td3, ...): once for all models or once per model (default: from the file)")
     p.add_argument("--episodes", type=int, default=20, help="episodes per policy (default: 20)")
-    p.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i (default: 0)")
+    p.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i, seed >= 0 (default: 0)")
     p.add_argument("--env-id", default=DEFAULT_ENV_ID, help=f"Gymnasium id (default: {DEFAULT_ENV_ID}; DrillStringLumped-v0 is faster)")
     p.add_argument("--env-kwargs", default=None, metavar="JSON",
                    help="env options as a JSON object, e.g. '{\"downhole\": false}' (see drill_env.envs.config.EnvConfig; "
@@ -546,7 +576,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="tune the controllers for an env with these options changed, e.g. '{\"config\": \"configs/paper.yaml\"}' "
                         "while --env-kwargs simulates another string: mistuned controllers (default: tuned for the simulated env)")
     p.add_argument("--settle", type=float, default=10.0,
-                   help="seconds at the start of each episode left out of the stick-slip index (default: 10)")
+                   help="seconds at the start of each episode left out of the stick-slip index, 0 <= settle < episode "
+                        "length (default: 10)")
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {policy: {metric: mean, metric_ci95: [lo, hi], ...}}")
     p.add_argument("--csv", default=None, metavar="OUT.csv", help="write one row per policy and episode")
     p.add_argument("--plot", default=None, metavar="OUT.png", help="bit-speed traces of the first (shared) episode and metric bars")
@@ -558,14 +589,33 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Iterable[str] | None = None) -> int:
     from .controllers import CONTROLLERS, controller_class
 
+    from drill_env._cli import figure_problem, output_file_problem
+    from drill_env.config import ConfigError
+
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
+    # checked before any episode runs: the seeds, the settle time, and that every output can be written
+    if a.seed < 0:
+        p.error(f"--seed {a.seed}: must be >= 0 (episode i is reset with seed + i; Gymnasium seeds are non-negative)")
+    if not (math.isfinite(a.settle) and a.settle >= 0):
+        p.error(f"--settle {a.settle:g}: must be >= 0 s (valid range: 0 <= settle < episode length)")
+    problem = ((output_file_problem(a.json, "--json") if a.json else None) or (output_file_problem(a.csv, "--csv") if a.csv else None)
+               or (figure_problem(a.plot, "--plot") if a.plot else None))
+    if problem:
+        p.error(problem)
     try:
         env_kwargs = _parse_env_kwargs(a.env_kwargs)
         from drill_env.envs.config import make_env_config
 
         # validate the env options with a clear message (max_episode_steps is gym.make's time limit, not an env option)
-        ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
+        try:
+            ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
+        except ConfigError as exc:
+            raise ValueError(f"--env-kwargs: {exc}") from None
+        length = episode_seconds(a.env_id, env_kwargs, ecfg.control_dt)
+        if length is not None and a.settle >= length:
+            p.error(f"--settle {a.settle:g}: leaves nothing of the {length:g} s episodes to measure "
+                    f"(valid range: 0 <= settle < {length:g} s, the episode length)")
         names = [c.strip() for c in a.controllers.split(",") if c.strip()]
         if names == ["all"]:
             names = [k for k, c in CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
@@ -579,9 +629,12 @@ def main(argv: Iterable[str] | None = None) -> int:
             raise ValueError(f"unknown controller(s) {', '.join(map(repr, unknown))} (available: {', '.join(CONTROLLERS)})")
         for c in names:
             controller_class(c).check_env_config(ecfg)
-        tune_kwargs = _parse_env_kwargs(a.tune_env_kwargs) if a.tune_env_kwargs else None
+        tune_kwargs = _parse_env_kwargs(a.tune_env_kwargs, "--tune-env-kwargs") if a.tune_env_kwargs else None
         if tune_kwargs:
-            make_env_config(**{k: v for k, v in {**env_kwargs, **tune_kwargs}.items() if k != "max_episode_steps"})
+            try:
+                make_env_config(**{k: v for k, v in {**env_kwargs, **tune_kwargs}.items() if k != "max_episode_steps"})
+            except ConfigError as exc:
+                raise ValueError(f"--tune-env-kwargs: {exc}") from None
         entries = [controller_entry(c, a.env_id, env_kwargs, tune_kwargs) for c in names]
         if a.algo and len(a.algo) not in (1, len(a.model)):
             raise ValueError(f"give --algo once or once per --model ({len(a.model)} models, {len(a.algo)} --algo)")

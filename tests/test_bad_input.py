@@ -326,3 +326,55 @@ def test_modes_exact_needs_the_imposed_rig(tmp_path, capsys):
     assert "--exact needs the rig fixed in torsion (valid: top.mode = 'imposed'; this configuration has top.mode = 'top_drive'" in err
     assert modes.main(["--model", "lumped", "--json"]) == 0  # the lumped model alone is fine
     assert modes.main(["--mass", "lumped", "--json", "--n", "2"]) == 0
+
+
+# ------------------------------------------------------------------ 8./11. agents.evaluate: checked before any episode
+@pytest.fixture
+def no_episodes(monkeypatch):
+    from agents import evaluate as ev
+
+    def fail(*a, **k):
+        raise AssertionError("an episode ran although the command is invalid")
+
+    monkeypatch.setattr(ev, "run_episode", fail)
+    return ev
+
+
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["--seed", "-1"], "--seed -1: must be >= 0 (episode i is reset with seed + i"),
+        (["--settle", "-5"], "--settle -5: must be >= 0 s (valid range: 0 <= settle < episode length)"),
+        (["--settle", "nan"], "--settle nan: must be >= 0 s"),
+        (["--settle", "1000"], "--settle 1000: leaves nothing of the 30 s episodes to measure (valid range: 0 <= settle < 30 s"),
+        (["--settle", "5", "--env-kwargs", '{"max_episode_steps": 400}'], "leaves nothing of the 4 s episodes to measure (valid range: 0 <= settle < 4 s"),
+        (["--json", "/proc/x.json"], "--json '/proc/x.json' cannot be written"),
+        (["--csv", "/proc/x.csv"], "--csv '/proc/x.csv' cannot be written"),
+        (["--plot", "x.xyz"], "--plot 'x.xyz': figure format 'xyz' is not supported (valid: "),
+    ],
+)
+def test_evaluate_refuses_before_running(capsys, no_episodes, argv, msg):
+    err = _cli_error(capsys, no_episodes.main, ["--controllers", "constant", "--episodes", "1", "--env-id", LUMPED, "--no-progress"] + argv)
+    assert msg in err, err
+
+
+def test_evaluate_api_checks_seed_and_settle(no_episodes):
+    entry = no_episodes.controller_entry("constant", LUMPED)
+    with pytest.raises(ValueError, match=r"seed = -1 must be a non-negative integer"):
+        no_episodes.evaluate([entry], episodes=1, seed=-1, progress=False)
+    with pytest.raises(ValueError, match=r"settle = 40 s leaves nothing of the 30 s episodes of constant to measure \(valid range: 0 <= settle < 30 s\)"):
+        no_episodes.evaluate([entry], episodes=1, settle=40.0, progress=False)
+    with pytest.raises(ValueError, match=r"settle = -1 s must be a non-negative number"):
+        no_episodes.evaluate([entry], episodes=1, settle=-1.0, progress=False)
+
+
+def test_evaluate_names_the_tune_env_kwargs_option(capsys, no_episodes):
+    base = ["--controllers", "z_torque", "--episodes", "1", "--env-id", LUMPED, "--no-progress"]
+    assert no_episodes.main(base + ["--tune-env-kwargs", "{config: 1}"]) == 2
+    err = capsys.readouterr().err
+    assert "--tune-env-kwargs must be a JSON object" in err and "--env-kwargs must" not in err
+    assert no_episodes.main(base + ["--tune-env-kwargs", "[1]"]) == 2
+    assert "--tune-env-kwargs must be a JSON object (a dict of env options), got list" in capsys.readouterr().err
+    assert no_episodes.main(base + ["--tune-env-kwargs", '{"rpm_band": -3}']) == 2
+    err = capsys.readouterr().err
+    assert "--tune-env-kwargs: invalid DrillString environment option: rpm_band" in err and "valid range: > 0 and <= 200" in err
