@@ -67,6 +67,7 @@ VEC_ENVS = ("batched", "dummy", "subproc")
 DEFAULT_ENV_ID = "DrillString-v0"
 EVAL_SEED = 5_000  # EvalCallback scenarios (model selection): sub-env i is seeded EVAL_SEED + i
 FINAL_EVAL_SEED = 10_000  # final evaluation (test) scenarios, distinct from training and EvalCallback seeds
+DEFAULT_FINAL_EVAL_EPISODES = 20
 CHECKPOINT_PREFIX = "model"
 
 # rl-zoo3 keys that are not constructor arguments of the algorithm
@@ -443,7 +444,9 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         "hyperparams": section,
         "eval": {"freq": int(eval_freq), "episodes": args.eval_episodes, "seed": args.eval_seed},
         "checkpoint_freq": int(ckpt_freq),
-        "final_eval": {"episodes": args.final_eval_episodes, "seed": args.final_eval_seed},
+        "final_eval": {"enabled": args.final_eval is not False,
+                       "episodes": args.final_eval_episodes if args.final_eval_episodes is not None else DEFAULT_FINAL_EVAL_EPISODES,
+                       "seed": args.final_eval_seed if args.final_eval_seed is not None else FINAL_EVAL_SEED},
         "time_limit_min": args.time_limit,
         "device": args.device,
         "torch_threads": args.torch_threads,
@@ -1037,10 +1040,13 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--eval-seed", type=_nonneg_int, metavar="S",
                    help=f"seed of the EvalCallback scenarios, the same at every evaluation (default: {EVAL_SEED})")
     g.add_argument("--checkpoint-freq", type=_positive_int, metavar="N", help="checkpoint every N env steps (default: total/20)")
-    g.add_argument("--no-final-eval", action="store_true", help="skip the final evaluation against the classical controllers")
-    g.add_argument("--final-eval-episodes", type=_positive_int, default=20, metavar="N", help="scenarios of the final evaluation (default: 20)")
-    g.add_argument("--final-eval-seed", type=_nonneg_int, default=FINAL_EVAL_SEED, metavar="S",
-                   help=f"first scenario seed of the final evaluation (default: {FINAL_EVAL_SEED})")
+    g.add_argument("--final-eval", action=argparse.BooleanOptionalAction, default=None,
+                   help="run (or, --no-final-eval, skip) the final evaluation against the classical controllers when training "
+                        "ends (default: run it; on --resume: as the run was started)")
+    g.add_argument("--final-eval-episodes", type=_positive_int, default=None, metavar="N",
+                   help=f"scenarios of the final evaluation (default: {DEFAULT_FINAL_EVAL_EPISODES}; on --resume: the run's)")
+    g.add_argument("--final-eval-seed", type=_nonneg_int, default=None, metavar="S",
+                   help=f"first scenario seed of the final evaluation (default: {FINAL_EVAL_SEED}; on --resume: the run's)")
     g = ap.add_argument_group("execution")
     g.add_argument("--time-limit", type=_positive_float, metavar="MIN",
                    help="stop learning after MIN minutes of this session (saved like a finished run; --resume continues)")
@@ -1051,6 +1057,13 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--no-progress-bar", action="store_true", help="no progress bar (it needs tqdm and rich)")
     g.add_argument("--verbose", type=int, default=0, choices=(0, 1, 2), help="SB3 verbosity (default: 0)")
     return ap
+
+
+def output_dir_problem(path: Path, option: str) -> str | None:
+    """Why the run folder cannot be created or written (drill_env._cli, the check every command line uses)."""
+    from drill_env._cli import output_dir_problem as problem
+
+    return problem(path, option)
 
 
 def _resume_fixed(cfg: dict[str, Any]) -> dict[str, Any]:
@@ -1078,13 +1091,24 @@ def main(argv: list[str] | None = None) -> int:
                 raise UsageError("--out and --resume name different folders (a resumed run stays in its folder)")
             if latest_checkpoint(run_dir / "checkpoints") is None:
                 raise UsageError(f"--resume {args.resume!r}: no checkpoint in {run_dir / 'checkpoints'}")
+            problem = output_dir_problem(run_dir, "--resume")
+            if problem:
+                raise UsageError(problem)
             if args.total_timesteps:
                 cfg["total_timesteps"] = args.total_timesteps
             if args.eval_freq is not None:
                 cfg["eval"]["freq"] = args.eval_freq
             if args.eval_episodes is not None:
                 cfg["eval"]["episodes"] = args.eval_episodes
-            cfg["final_eval"] = {"episodes": args.final_eval_episodes, "seed": args.final_eval_seed}
+            # the final evaluation as the run was started (saved in config.yaml), unless given again
+            fe = {"enabled": True, "episodes": DEFAULT_FINAL_EVAL_EPISODES, "seed": FINAL_EVAL_SEED, **(cfg.get("final_eval") or {})}
+            if args.final_eval is not None:
+                fe["enabled"] = args.final_eval
+            if args.final_eval_episodes is not None:
+                fe["episodes"] = args.final_eval_episodes
+            if args.final_eval_seed is not None:
+                fe["seed"] = args.final_eval_seed
+            cfg["final_eval"] = fe
             if args.checkpoint_freq:
                 cfg["checkpoint_freq"] = args.checkpoint_freq
             for name in ("device", "torch_threads", "numba_threads"):
@@ -1100,15 +1124,18 @@ def main(argv: list[str] | None = None) -> int:
             args.eval_episodes = args.eval_episodes or 16
             cfg = resolve_config(args)
             run_dir = Path(args.out or f"runs/{args.algo}_{cfg['env_id']}_s{args.seed}")
-            if run_dir.exists() and any(run_dir.iterdir()):
+            if run_dir.is_dir() and any(run_dir.iterdir()):
                 raise UsageError(f"--out {str(run_dir)!r} already holds files; use --resume {run_dir} or another --out")
+            problem = output_dir_problem(run_dir, "--out")  # before anything is built or trained
+            if problem:
+                raise UsageError(problem)
             run_dir.mkdir(parents=True, exist_ok=True)
             cfg["versions"] = versions()
             cfg["command"] = shlex.join(["python", "train.py"] + (sys.argv[1:] if argv is None else list(argv)))
             cfg["created"] = _dt.datetime.now().isoformat(timespec="seconds")
             _write_config(run_dir, cfg)
             resume = False
-        return train(cfg, run_dir, resume=resume, progress_bar=not args.no_progress_bar, final_eval=not args.no_final_eval,
+        return train(cfg, run_dir, resume=resume, progress_bar=not args.no_progress_bar, final_eval=cfg["final_eval"]["enabled"],
                      verbose=args.verbose)
     except UsageError as exc:
         ap.print_usage(sys.stderr)

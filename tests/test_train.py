@@ -334,3 +334,38 @@ def test_rl_zoo3_trains_with_the_shipped_config(tmp_path):
     pol = load_policy(run)  # the loader reads rl-zoo3 runs too
     assert pol.algo == "ppo" and pol.env_id == LUMPED and pol.normalizes and pol.env_kwargs == ENV_KW
     assert np.isfinite(rollout_return(pol, steps=20))
+
+
+# ---------------------------------------------------------------------------------------------------- issue 12
+def test_out_that_cannot_be_written_fails_before_training(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(train, "train", lambda *a, **k: pytest.fail("trained although the run folder cannot be written"))
+    err = _main_error(capsys, tiny_args("ppo", Path("/proc/x"), 256))
+    assert "--out '/proc/x' cannot be created" in err and "Traceback" not in err
+    f = tmp_path / "afile"
+    f.write_text("x")
+    assert f"--out {str(f)!r} is a file, not a directory" in _main_error(capsys, tiny_args("ppo", f, 256))
+
+
+def test_resume_restores_the_final_evaluation_settings(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(train, "final_evaluation", lambda run_dir, episodes, seed, **k: calls.append((episodes, seed)))
+    args = [a for a in tiny_args("ppo", tmp_path / "off", 256, "--eval-freq", "0") if a != "--no-final-eval"]
+    # started with --no-final-eval: a resume without the flag still skips it
+    assert train.main(args + ["--no-final-eval", "--final-eval-episodes", "3", "--final-eval-seed", "7"]) == 0
+    saved = yaml.safe_load((tmp_path / "off" / "config.yaml").read_text())["final_eval"]
+    assert saved == {"enabled": False, "episodes": 3, "seed": 7}
+    assert train.main(["--resume", str(tmp_path / "off"), "--total-timesteps", "512", "--no-progress-bar"]) == 0
+    assert calls == []
+    assert yaml.safe_load((tmp_path / "off" / "config.yaml").read_text())["final_eval"] == saved
+    # started with the evaluation on: a resume keeps its episodes and seed (not the defaults 20 and 10000)
+    on = tmp_path / "on"
+    args = [a if a != str(tmp_path / "off") else str(on) for a in args]
+    assert train.main(args + ["--final-eval-episodes", "3", "--final-eval-seed", "7"]) == 0
+    assert calls == [(3, 7)]
+    assert train.main(["--resume", str(on), "--total-timesteps", "512", "--no-progress-bar"]) == 0
+    assert calls == [(3, 7), (3, 7)]
+    # ... unless given again on the resume
+    assert train.main(["--resume", str(on), "--total-timesteps", "768", "--no-progress-bar", "--final-eval-seed", "9"]) == 0
+    assert calls[-1] == (3, 9)
+    assert train.main(["--resume", str(on), "--total-timesteps", "1024", "--no-progress-bar", "--no-final-eval"]) == 0
+    assert len(calls) == 3
