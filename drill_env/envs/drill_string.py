@@ -143,7 +143,11 @@ class DrillStringEnv(gym.Env):
     drive takes over and one interval at the nominal set-points gives the first observation. With
     ``warmup=False`` the episode starts in steady drilling plus ``steady_perturbation`` = 0.01 rad.
     ``reset(options=...)`` pins any of ``rpm``, ``wob_kn``, ``epsilon_mpa``, ``mu``, ``perturbation``
-    and ``warmup``; ``info`` reports the scenario and the warm-up.
+    and ``warmup``; ``info`` reports the scenario and the warm-up. A pinned value must lie within the
+    limits of the matching ``*_range`` option (``rpm`` also within ``rpm_limits``, ``wob_kn`` above
+    W_fs and below 90 % of the string weight) and ``warmup`` must be a boolean; otherwise
+    ``ValueError`` names the option and its valid range. ``step`` before the first ``reset`` raises
+    ``gymnasium.error.ResetNeeded``.
 
     ## Episode end
     Termination: the bit bounces (depth of cut < 0, where the model ends, as in the paper), with
