@@ -195,8 +195,8 @@ def test_dominant_frequency_is_refined_only_at_a_local_maximum(n, seed):
     from drill_env.metrics import dominant_frequency
 
     t = np.arange(n) * (0.5 if seed is None else 0.1)
-    if seed is None:  # largest bin above 0 Hz next to the mean's bin: refining it ran to -414 Hz
-        x = np.array([-1.825, 0.032, -0.801, -0.059, 0.12, -0.213, -0.027, -0.504])
+    if seed is None:  # largest bin above 0 Hz next to the mean's bin: refining it ran to -2.85 Hz
+        x = np.array([-0.24, 0.73, 0.72, 0.45, 1.72, 0.78, -0.3, -0.68])
     else:  # random walks whose largest bin is the first one
         x = np.random.default_rng(seed).standard_normal(n).cumsum()
     df = 1.0 / (n * (t[1] - t[0]))
@@ -231,11 +231,12 @@ def test_simulate_refuses_a_sample_interval_longer_than_the_run(tmp_path, capsys
 @pytest.fixture
 def no_simulation(monkeypatch):
     from drill_env import simulate as sim
+    from drill_env.system import DrillSystem
 
     def fail(*a, **k):
         raise AssertionError("simulated although the output cannot be saved")
 
-    monkeypatch.setattr(sim, "_run", fail)
+    monkeypatch.setattr(DrillSystem, "advance", fail)
     return sim
 
 
