@@ -3,7 +3,6 @@ starts, and nothing finished is thrown away. One test (or a few) per case of the
 
 from __future__ import annotations
 
-
 import gymnasium as gym
 import numpy as np
 import pytest
