@@ -73,6 +73,7 @@ LABELS = {
     "return_scaled": "return per 0.01 s intervals",
 }
 DEFAULT_ENV_ID = "DrillString-v0"
+DEFAULT_SETTLE = 10.0  # [s] left out of the stick-slip index (the CLI's default)
 DEFAULT_CONTROLLERS = "constant,soft_torque,soft_speed,z_torque"
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
 
@@ -312,7 +313,8 @@ def evaluate(entries: Sequence[Entry], episodes: int = 20, seed: int = 0, settle
         raise ValueError(f"episodes = {episodes} must be at least 1")
     if not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
         raise ValueError(f"seed = {seed!r} must be a non-negative integer (episode i is reset with seed + i)")
-    _check_settle(settle, None)
+    if not (math.isfinite(settle) and settle >= 0):
+        raise ValueError(f"settle = {settle:g} s must be a non-negative number of seconds (valid range: 0 <= settle < episode length)")
     names = [e.name for e in entries]
     dup = {n for n in names if names.count(n) > 1}
     if dup:
@@ -323,9 +325,6 @@ def evaluate(entries: Sequence[Entry], episodes: int = 20, seed: int = 0, settle
         key = json.dumps([e.env_id, e.env_kwargs], sort_keys=True, default=str)
         if key not in envs:
             envs[key] = _make_env(e.env_id, e.env_kwargs)
-            steps = getattr(envs[key].spec, "max_episode_steps", None)
-            if steps:
-                _check_settle(settle, steps * float(envs[key].unwrapped.config.control_dt), f" of {e.name}")
         env = envs[key]
         pol = e.make(env)
         policies.append((e, env, pol))
@@ -540,12 +539,6 @@ def episode_seconds(env_id: str, env_kwargs: Mapping[str, Any], control_dt: floa
     return None if steps is None else float(steps) * float(control_dt)
 
 
-def _check_settle(settle: float, duration: float | None, where: str = "") -> None:
-    if not (math.isfinite(settle) and settle >= 0):
-        raise ValueError(f"settle = {settle:g} s must be a non-negative number of seconds (valid range: 0 <= settle < episode length)")
-    if duration is not None and settle >= duration:
-        raise ValueError(f"settle = {settle:g} s leaves nothing of the {duration:g} s episodes{where} to measure "
-                         f"(valid range: 0 <= settle < {duration:g} s)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -575,9 +568,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tune-env-kwargs", default=None, metavar="JSON",
                    help="tune the controllers for an env with these options changed, e.g. '{\"config\": \"configs/paper.yaml\"}' "
                         "while --env-kwargs simulates another string: mistuned controllers (default: tuned for the simulated env)")
-    p.add_argument("--settle", type=float, default=10.0,
-                   help="seconds at the start of each episode left out of the stick-slip index, 0 <= settle < episode "
-                        "length (default: 10)")
+    p.add_argument("--settle", type=float, default=None,
+                   help=f"seconds at the start of each episode left out of the stick-slip index, 0 <= settle < episode "
+                        f"length (default: {DEFAULT_SETTLE:g}; an episode too short for it is measured over its last 20 s)")
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {policy: {metric: mean, metric_ci95: [lo, hi], ...}}")
     p.add_argument("--csv", default=None, metavar="OUT.csv", help="write one row per policy and episode")
     p.add_argument("--plot", default=None, metavar="OUT.png", help="bit-speed traces of the first (shared) episode and metric bars")
@@ -597,6 +590,9 @@ def main(argv: Iterable[str] | None = None) -> int:
     # checked before any episode runs: the seeds, the settle time, and that every output can be written
     if a.seed < 0:
         p.error(f"--seed {a.seed}: must be >= 0 (episode i is reset with seed + i; Gymnasium seeds are non-negative)")
+    settle_given = a.settle is not None
+    if not settle_given:
+        a.settle = DEFAULT_SETTLE
     if not (math.isfinite(a.settle) and a.settle >= 0):
         p.error(f"--settle {a.settle:g}: must be >= 0 s (valid range: 0 <= settle < episode length)")
     problem = ((output_file_problem(a.json, "--json") if a.json else None) or (output_file_problem(a.csv, "--csv") if a.csv else None)
@@ -612,10 +608,6 @@ def main(argv: Iterable[str] | None = None) -> int:
             ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
         except ConfigError as exc:
             raise ValueError(f"--env-kwargs: {exc}") from None
-        length = episode_seconds(a.env_id, env_kwargs, ecfg.control_dt)
-        if length is not None and a.settle >= length:
-            p.error(f"--settle {a.settle:g}: leaves nothing of the {length:g} s episodes to measure "
-                    f"(valid range: 0 <= settle < {length:g} s, the episode length)")
         names = [c.strip() for c in a.controllers.split(",") if c.strip()]
         if names == ["all"]:
             names = [k for k, c in CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
@@ -643,6 +635,13 @@ def main(argv: Iterable[str] | None = None) -> int:
             entries.append(model_entry(path, algo))
         if not entries:
             raise ValueError("nothing to evaluate: give --controllers and/or --model")
+        if settle_given:  # a --settle as long as the episodes would leave nothing to measure
+            for e in entries:
+                cdt = make_env_config(**{k: v for k, v in e.env_kwargs.items() if k not in ("max_episode_steps", "render_mode")}).control_dt
+                length = episode_seconds(e.env_id, e.env_kwargs, cdt)
+                if length is not None and a.settle >= length:
+                    p.error(f"--settle {a.settle:g}: leaves nothing of the {length:g} s episodes{'' if e.kind == 'controller' else ' of ' + e.name} "
+                            f"to measure (valid range: 0 <= settle < {length:g} s, the episode length)")
         if a.episodes < 1:
             raise ValueError(f"--episodes {a.episodes} must be at least 1")
         ev = evaluate(entries, a.episodes, a.seed, a.settle, progress=not a.no_progress)

@@ -361,8 +361,6 @@ def test_evaluate_api_checks_seed_and_settle(no_episodes):
     entry = no_episodes.controller_entry("constant", LUMPED)
     with pytest.raises(ValueError, match=r"seed = -1 must be a non-negative integer"):
         no_episodes.evaluate([entry], episodes=1, seed=-1, progress=False)
-    with pytest.raises(ValueError, match=r"settle = 40 s leaves nothing of the 30 s episodes of constant to measure \(valid range: 0 <= settle < 30 s\)"):
-        no_episodes.evaluate([entry], episodes=1, settle=40.0, progress=False)
     with pytest.raises(ValueError, match=r"settle = -1 s must be a non-negative number"):
         no_episodes.evaluate([entry], episodes=1, settle=-1.0, progress=False)
 
