@@ -223,6 +223,9 @@ class DrillStringEnv(gym.Env):
 
     def step(self, action):
         if self._needs_reset:
+            if self._needs_reset == "terminated":
+                raise ResetNeeded("step() was called after the episode terminated (the bit lifted off with "
+                                  "terminate_on_bounce=True): call env.reset() to start a new episode")
             raise ResetNeeded("step() was called before reset(): call env.reset(seed=...) to start an episode")
         a = self._act
         try:
@@ -249,6 +252,8 @@ class DrillStringEnv(gym.Env):
             self._renderer.record(s, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
+        if code == 1:
+            self._needs_reset = "terminated"  # the run stopped at the lift-off: stepping on would repeat it
         return self._obs.copy(), t[K.R_TOTAL], code == 1, False, info
 
     def render(self):

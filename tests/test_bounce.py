@@ -1,0 +1,292 @@
+"""Drilling through bit bounce and backward rotation (docs/MODEL.md, "The rock surface under the
+blades"), against numbers: identity with the earlier bit-depth-history kernel where nothing
+bounces or turns backwards, free flight against the exact solution of the free string, landing,
+energy balance through repeated lift-offs, step convergence of a bouncing limit cycle, and backward
+rotation against its closed form."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from drill_env import integrator as ig
+from drill_env.bit_rock import BACKWARD, BOUNCE, STICK, BitRockLaw
+from drill_env.simulate import simulate
+from drill_env.system import DrillSystem
+
+REFERENCE = Path(__file__).parent / "data" / "history_kernel_reference.npz"
+CHANNELS = ("t", "bit_rpm", "wob", "tob", "depth_of_cut", "bit_depth", "surface_torque")
+
+
+# ------------------------------------------------------------------------------------------
+# identity with the bit-depth-history kernel (drill-env 0.1)
+# ------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def reference():
+    with np.load(REFERENCE) as z:
+        return {k: z[k] for k in z.files}
+
+
+@pytest.mark.parametrize("name, kw", [
+    ("fe_15kN_120rpm", dict(wob_kn=15, rpm=120, duration=400)),
+    ("fe_top_drive_15kN_120rpm", dict(wob_kn=15, rpm=120, duration=200, top="top_drive")),
+    ("lumped_15kN_60rpm", dict(wob_kn=15, rpm=60, duration=200, model="lumped")),
+])
+def test_surface_profile_reproduces_the_history_kernel_bit_for_bit(paper, reference, name, kw):
+    # forward rotation without lift-off: d = n [U − s(Φ mod 2π/n)] is U(t − t_n), so the paper
+    # cases that never bounce nor turn backwards give the earlier kernel's series exactly
+    kw = dict(kw)
+    cfg = paper.replace(**{"top.mode": kw.pop("top")}) if "top" in kw else paper
+    r = simulate(cfg, **kw)
+    assert r.summary["liftoffs"] == 0 and r.summary["backward_fraction"] == 0.0
+    for k in CHANNELS:
+        np.testing.assert_array_equal(r.series[k][9::10], reference[f"{name}/{k}"], err_msg=k)
+
+
+def test_history_kernel_held_the_bit_where_it_now_turns_backwards(paper, reference):
+    # 12.5 kN / 60 rpm: the earlier kernel held a stuck bit whatever the torque (it only flagged
+    # "backward rotation needed"); now the bit turns backwards once the torque falls below -T_fs.
+    # The series are identical up to the first backward rotation and differ after it.
+    r = simulate(paper, wob_kn=12.5, rpm=60, duration=400)
+    law = BitRockLaw.from_config(paper)
+    assert r.summary["backward_fraction"] > 0 and r.summary["min_tob"] == pytest.approx(-law.T_fs, rel=1e-12)
+    t_back = r.t[np.flatnonzero(r.backward)[0]]
+    ref_t = reference["fe_12.5kN_60rpm/t"]
+    before = ref_t < t_back - 0.05
+    after = ref_t > t_back + 1.0
+    for k in CHANNELS:
+        np.testing.assert_array_equal(r.series[k][9::10][before], reference[f"fe_12.5kN_60rpm/{k}"][before], err_msg=k)
+    assert not np.array_equal(r.bit_rpm[9::10][after], reference["fe_12.5kN_60rpm/bit_rpm"][after])
+
+
+def test_env_episode_matches_the_history_kernel_until_the_first_backward_rotation(reference):
+    import gymnasium as gym
+
+    import drill_env  # noqa: F401
+
+    env = gym.make("DrillString-v0")
+    obs, _ = env.reset(seed=2)  # a warm-up in which the earlier kernel never needed backward rotation
+    obs_ref, rew_ref = reference["env_seed2/obs"], reference["env_seed2/reward"]
+    np.testing.assert_array_equal(obs[:18], obs_ref[0])
+    assert obs[18] == 0.0  # the new entry: fraction of the interval off bottom
+    for i in range(3000):
+        obs, r, term, trunc, info = env.step([0.3 * np.sin(i / 50), -0.2])
+        if info["backward_rotation"] or info["bounced"]:
+            break
+        np.testing.assert_array_equal(obs[:18], obs_ref[i + 1])
+        assert r == pytest.approx(rew_ref[i], rel=1e-12, abs=1e-12)
+    assert i > 100  # the episode ran a while before the first backward rotation
+
+
+# ------------------------------------------------------------------------------------------
+# flight and landing
+# ------------------------------------------------------------------------------------------
+def _free_string_exact(sys_: DrillSystem, hook: float, omega_rig: float, T: float):
+    """Exact state after ``T`` seconds of the string with no bit law (linear, constant forcing):
+    axial chain with the hook load at the top, torsional chain with the rig node turning at
+    ``omega_rig``; solved with the matrix exponential of the augmented first-order system."""
+    ax, to = sys_.model.axial, sys_.model.torsion
+    v = sys_.views
+
+    def chain(m, k, c, drag, f, x0, v0, prescribed):
+        n = m.size
+        K = np.zeros((n, n))
+        Cm = np.diag(drag).astype(float)
+        for e in range(n - 1):
+            blk = np.array([[1.0, -1.0], [-1.0, 1.0]])
+            K[e:e + 2, e:e + 2] += k[e] * blk
+            Cm[e:e + 2, e:e + 2] += c[e] * blk
+        A = np.zeros((2 * n + 1, 2 * n + 1))
+        A[:n, n:2 * n] = np.eye(n)
+        A[n:2 * n, :n] = -K / m[:, None]
+        A[n:2 * n, n:2 * n] = -Cm / m[:, None]
+        A[n:2 * n, 2 * n] = f / m
+        if prescribed:  # the rig node keeps its speed
+            A[n, :] = 0.0
+        z = expm(A * T) @ np.concatenate([x0, v0, [1.0]])
+        return z[:n], z[n:2 * n]
+
+    fa = ax.force.copy()
+    fa[0] -= hook
+    ua, va = chain(ax.mass, ax.k, ax.c, ax.drag, fa, v.ua.copy(), v.va.copy(), False)
+    w0 = v.wt.copy()
+    w0[0] = omega_rig
+    pt, wt = chain(to.mass, to.k, to.c, to.drag, to.force, v.pt.copy(), w0, True)
+    return ua, va, pt, wt
+
+
+def _lifted_system(paper, lift):
+    """Steady drilling at 15 kN / 120 rpm, then the rock under the bit lowered by ``lift`` [m]."""
+    s = DrillSystem(paper)
+    st = s.reset_steady(15e3, 120 * math.pi / 30, 0.0)
+    s.surface += lift
+    s.scalars[ig.S_SURF_PENDING] += lift
+    return s, st
+
+
+def test_a_bit_lifted_clear_of_the_rock_follows_the_free_string(paper):
+    T = 0.3
+    errors = {}
+    for dt in (2e-3, 1e-3):
+        s, st = _lifted_system(paper.replace(**{"numerics.dt": dt}), 0.05)
+        surface0 = s.surface.copy()  # the surface the bit left, its last (pending) cut included
+        k = int(s.scalars[ig.S_SURF_K]) % s.surface.size
+        surface0[k] = max(surface0[k], s.scalars[ig.S_SURF_PENDING])
+        exact = _free_string_exact(s, st.hook_load, st.omega, T)
+        n = int(round(T / dt))
+        out = np.zeros((n, ig.N_CHANNELS))
+        assert s.advance(n, st.omega, st.hook_load, out=out, out_every=1) == n
+        assert s.acc[ig.A_OFF_BOTTOM] == n and s.acc[ig.A_LIFTOFFS] == 1  # in flight throughout
+        assert np.all(out[:, ig.C["wob"]] == 0.0) and np.all(out[:, ig.C["tob"]] == 0.0)
+        np.testing.assert_array_equal(s.surface, surface0)  # nothing cut in flight
+        v = s.views
+        ua, va, pt, wt = exact
+        # the free string: the bit falls under the 15 kN it no longer carries and unwinds torsionally
+        assert va[-1] - st.rop > 0.02 and wt[-1] - st.omega > 1.0
+        errors[dt] = (abs(v.va[-1] - va[-1]) / abs(va[-1] - st.rop), abs(v.wt[-1] - wt[-1]) / abs(wt[-1] - st.omega),
+                      abs(v.ua[-1] - ua[-1]))
+    e2, e1 = errors[2e-3], errors[1e-3]
+    assert e2[0] < 0.02 and e2[1] < 0.02  # bit velocity and speed within 2 % of their change
+    assert e2[2] < 1e-4  # bit position within 0.1 mm
+    # the discrete solution converges to the exact one
+    assert e1[0] < 0.6 * e2[0] and e1[1] < 0.6 * e2[1]
+
+
+def test_landing_is_continuous_in_the_surface(paper):
+    s, st = _lifted_system(paper, 2e-3)  # 2 mm of flight
+    n = 2000
+    out = np.zeros((n, ig.N_CHANNELS))
+    s.advance(n, 4 * math.pi, st.hook_load, out=out, out_every=1)
+    reg = out[:, ig.C["regime"]]
+    d = out[:, ig.C["depth_of_cut"]]
+    first = int(np.flatnonzero(reg != BOUNCE)[0])
+    assert first > 10 and np.all(reg[:first] == BOUNCE)
+    # the first contact starts from the surface the bit left: the depth of cut crosses zero within
+    # one step's travel of the n blades, there is no jump
+    V = out[first - 1, ig.C["bit_velocity"]]
+    nb = paper.bit.blades
+    assert 0.0 <= d[first] <= nb * V * s.dt * 1.01
+    assert d[first - 1] < 0.0 and d[first - 1] >= -nb * V * s.dt * 1.01
+    # from there the law applies: wear flats mobilised (V > 0), cutting force from the small d
+    law = BitRockLaw.from_config(paper)
+    assert out[first, ig.C["wob"]] == pytest.approx(law.W_fs + law.K_w * d[first])
+
+
+# ------------------------------------------------------------------------------------------
+# energy and convergence through bouncing
+# ------------------------------------------------------------------------------------------
+def test_energy_balance_through_repeated_liftoffs_and_landings(paper):
+    # 22 kN / 150 rpm bounces at the fourth torsional mode: 834 lift-offs in 300 s, 4 % off bottom.
+    # Measured residual: 3.5e-3 of the rig work (2.3 % of the damping loss) at 2 ms, 1.4e-3 at 1 ms
+    # (stick-slip without bouncing: 8.8e-5); first order in the step, as the scheme's event pairing.
+    res = {}
+    for dt in (2e-3, 1e-3):
+        r = simulate(paper, wob_kn=22, rpm=150, duration=300, dt=dt, track_energy=True)
+        assert r.summary["liftoffs"] > 500 and r.summary["off_bottom_fraction"] > 0.02
+        e = r.energy
+        supplied = e["rig"] + e["hook"] + e["gravity_work"]
+        used = e["kinetic_change"] + e["strain_change"] + e["damping"] + e["bit"]
+        res[dt] = (supplied - used, e)
+    resid, e = res[2e-3]
+    assert abs(resid) < 0.01 * e["rig"]
+    assert abs(resid) < 0.03 * e["damping"]
+    assert abs(res[1e-3][0]) < 0.6 * abs(resid)
+
+
+@pytest.mark.parametrize("wob", [20, 22])
+def test_halving_the_step_changes_a_bouncing_limit_cycle_by_less_than_5_percent(paper, wob):
+    # 20 and 22 kN at 150 rpm: a bouncing limit cycle at the fourth torsional mode (4.6 Hz)
+    m = {}
+    for dt in (2e-3, 1e-3):
+        r = simulate(paper, wob_kn=wob, rpm=150, duration=400, dt=dt)
+        m[dt] = r.metrics(t_from=100)
+        assert m[dt]["off_bottom_fraction"] > 0.01 and m[dt]["liftoffs"] > 100
+    a, b = m[2e-3], m[1e-3]
+    assert abs(a["off_bottom_fraction"] / b["off_bottom_fraction"] - 1) < 0.05
+    assert abs(a["dominant_frequency_hz"] / b["dominant_frequency_hz"] - 1) < 0.05
+    assert a["dominant_frequency_hz"] == pytest.approx(4.61, abs=0.05)
+
+
+# ------------------------------------------------------------------------------------------
+# backward rotation
+# ------------------------------------------------------------------------------------------
+def test_stuck_bit_loaded_below_minus_T_fs_turns_backwards_as_the_closed_form(paper):
+    """Lumped model without damping: a stuck bit (inertia I, torsional spring C to the rig) whose rig
+    turns backwards at Ω_r. The string torque falls to −T_fs after T_fs/(C Ω_r), the bit breaks
+    loose, and with the reversed friction torque T_fs opposing it (the bit pushed down: W_f = W_fs)
+    its speed is ``−Ω_r (1 − cos ω τ)``, ``ω = √(C/I)``, for one period, after which it sticks."""
+    cfg = paper.replace(model="lumped", damping={"beta_axial": 0.0, "beta_torsional": 0.0})
+    s = DrillSystem(cfg)
+    st = s.reset_steady(15e3, 2 * math.pi, 0.0)
+    law = s.law
+    C = s.model.torsion.k[0]
+    I = s.model.torsion.mass[1]
+    w = math.sqrt(C / I)
+    v = s.views
+    v.wt[:] = 0.0
+    v.va[:] = 0.0
+    v.pt[0] = v.pt[1]  # a relaxed string on a stuck bit
+    s.scalars[ig.S_STUCK] = 1.0
+    om_r = 1.0
+    dt = s.dt
+    t0 = law.T_fs / (C * om_r)
+    n = int(round((t0 + 2 * math.pi / w + 0.5) / dt))
+    out = np.zeros((n, ig.N_CHANNELS))
+    s.advance(n, -om_r, st.hook_load, omega_sp_start=-om_r, out=out, out_every=1)
+    t = out[:, ig.C["t"]]
+    reg = out[:, ig.C["regime"]]
+    om = out[:, ig.C["bit_omega"]]
+    back = np.flatnonzero(reg == BACKWARD)
+    assert np.all(reg[: back[0]] == STICK)
+    assert t[back[0]] == pytest.approx(t0, abs=2 * dt)  # breaks loose at T = −T_fs
+    # the friction torque opposes the backward rotation, fully mobilised
+    assert np.all(out[back, ig.C["tob"]] == pytest.approx(-law.T_fs))
+    tau = t[back] - t[back[0]] + dt
+    exact = -om_r * (1 - np.cos(w * tau))
+    inner = tau < 0.95 * 2 * math.pi / w
+    assert np.max(np.abs(om[back][inner] - exact[inner])) < 0.01 * 2 * om_r
+    # after one period the bit is back at rest with the torque at the edge of the band, -T_fs
+    near = np.abs(tau - 2 * math.pi / w) < 0.02 * 2 * math.pi / w
+    assert near.any() and np.min(np.abs(om[back][near])) < 0.02 * om_r
+    assert out[:, ig.C["tob"]].min() >= -law.T_fs * (1 + 1e-9)
+
+
+# ------------------------------------------------------------------------------------------
+# the environment
+# ------------------------------------------------------------------------------------------
+def test_env_drills_on_through_bounce_and_prices_it():
+    import gymnasium as gym
+    from gymnasium.error import ResetNeeded
+
+    import drill_env  # noqa: F401
+
+    kw = dict(drive="z_torque", wob_kn_range=(16.0, 16.5))  # near the bouncing limit, Z-torque drive
+    env = gym.make("DrillString-v0", w_off_bottom=3.0, **kw)
+    env.reset(seed=0)
+    off, rew_off, n = 0.0, 0.0, 0
+    for _ in range(3000):
+        obs, r, term, trunc, info = env.step([0.0, 0.0])
+        assert not term
+        assert info["reward_off_bottom"] == pytest.approx(-3.0 * info["off_bottom_fraction"])
+        assert obs[18] == pytest.approx(info["off_bottom_fraction"], abs=1e-6)  # downhole, no delay
+        assert r == pytest.approx(sum(info[f"reward_{k}"] for k in ("rop", "fluctuation", "stuck", "speed_deviation", "action",
+                                                                       "off_bottom", "backward", "bounce")))
+        off += info["off_bottom_fraction"]
+        n += 1
+        if trunc:
+            break
+    assert off / n > 0.005  # the bit bounces, and the episode goes on
+    # the v0 ending: the first lift-off terminates with the bounce penalty, and the env must be reset
+    env = gym.make("DrillString-v0", terminate_on_bounce=True, **kw)
+    env.reset(seed=0)
+    for _ in range(3000):
+        obs, r, term, trunc, info = env.step([0.0, 0.0])
+        if term:
+            break
+    assert term and info["bounced"] and info["reward_bounce"] == -100.0
+    with pytest.raises(ResetNeeded, match="terminated"):
+        env.step([0.0, 0.0])
+    env.reset(seed=1)
+    env.step([0.0, 0.0])
