@@ -1,8 +1,12 @@
 """drill-env: a finite-element drillstring with the Richard–Germay–Detournay bit–rock law."""
 
-from .config import ConfigError, DrillConfig, default_config, load_config, make_config
+from ._numba_cache import configure as _configure_numba_cache
 
-__version__ = "0.1.0"
+_configure_numba_cache()  # before any kernel is compiled: a cache keyed on every kernel source
+
+from .config import ConfigError, DrillConfig, default_config, load_config, make_config  # noqa: E402
+
+__version__ = "0.2.0"
 
 from . import registration as _registration  # noqa: E402,F401  registers DrillString-v0 and DrillStringLumped-v0
 __all__ = ["ConfigError", "DrillConfig", "default_config", "load_config", "make_config", "__version__"]
