@@ -43,6 +43,8 @@ STICK = 3  # Ω = 0, V = 0: torsional stick
 BOUNCE = 4  # d < 0: off bottom, no contact
 BACKWARD = 5  # Ω < 0, d >= 0: backward rotation, reversed wear-flat friction, no cutting
 
+BACKWARD_AXIAL = ("filippov", "held")  # axial laws while the bit turns backwards (BitRockLaw)
+
 REGIME_NAMES = {
     SLIP_DOWN: "slip, V>0",
     AXIAL_STICK: "axial stick",
@@ -59,6 +61,7 @@ __all__ = [
     "STICK",
     "BOUNCE",
     "BACKWARD",
+    "BACKWARD_AXIAL",
     "REGIME_NAMES",
     "BitRockLaw",
     "solve_bit",
@@ -71,9 +74,17 @@ class BitRockLaw:
     """The interface constants of one configuration, and the steady-drilling formulas.
 
     ``law.array()`` packs the constants for the numba kernel in the order :func:`solve_bit` reads.
+    ``backward_axial`` is the axial law while the bit turns backwards: ``"filippov"`` (docs/MODEL.md:
+    the wear flats alone bear the bit, ``W = W_f ≤ W_fs``, so a bit pushed harder sinks without
+    cutting) or ``"held"`` (the rock holds a bit pushed down, as in torsional stick: ``V = 0``,
+    ``W`` the reaction, the friction fully mobilised).
     """
 
-    def __init__(self, radius: float, blades: int, wear_flat_length: float, gamma: float, epsilon: float, zeta: float, sigma: float, mu: float):
+    def __init__(self, radius: float, blades: int, wear_flat_length: float, gamma: float, epsilon: float, zeta: float, sigma: float, mu: float,
+                 backward_axial: str = "filippov"):
+        if backward_axial not in BACKWARD_AXIAL:
+            raise ValueError(f"backward_axial = {backward_axial!r} (valid: {', '.join(BACKWARD_AXIAL)})")
+        self.backward_axial = backward_axial
         self.a, self.n = radius, int(blades)
         self.ell, self.gamma = wear_flat_length, gamma
         self.epsilon, self.zeta, self.sigma, self.mu = epsilon, zeta, sigma, mu
@@ -86,10 +97,11 @@ class BitRockLaw:
     @classmethod
     def from_config(cls, cfg) -> "BitRockLaw":
         b, r = cfg.bit, cfg.rock
-        return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu)
+        return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_axial)
 
     def array(self) -> np.ndarray:
-        return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm])
+        held = 1.0 if self.backward_axial == "held" else 0.0
+        return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm, held])
 
     # steady drilling (MODEL.md section 3)
     def depth_of_cut(self, wob: float) -> float:
@@ -193,6 +205,7 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     W_fs = law[3]
     T_fs = law[4]
     arm = law[5]
+    held = law[6] > 0.0
     if d < 0.0:
         return Vf, Wf_, 0.0, 0.0, 0.0, BOUNCE
     W_c = K_w * d
@@ -203,9 +216,9 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
         if T_r <= T_c + T_fs:
             if T_r >= -T_fs:
                 return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
-            return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)  # turns backwards (Ω < 0)
+            return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)  # turns backwards (Ω < 0)
     elif backward:
-        V, Om, W, T, wf, regime = _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
+        V, Om, W, T, wf, regime = _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)
         if Om < 0.0:
             return V, Om, W, T, wf, regime
         # it comes to rest: stick inside the friction band (T_r >= −T_fs holds here), or turns
@@ -220,7 +233,7 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     # cannot hold the string's torque against backward rotation
     if T_r >= -T_fs:
         return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
-    return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
+    return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)
 
 
 @njit(cache=True, inline="always")
@@ -245,12 +258,16 @@ def _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r):
 
 
 @njit(cache=True, inline="always")
-def _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r):
+def _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held):
     """Backward rotation: no cutting (the cutting faces leave the rock ridge), the wear-flat friction
     reversed, ``T = −½ a γ μ W_f``, ``W = W_f``, the wear-flat force as in forward slip (Filippov
-    in the axial direction). Returns ``(V, Ω, W, T, W_f, BACKWARD)``."""
+    in the axial direction). With ``held`` a bit pushed down harder than ``W_fs`` does not sink: the
+    rock holds it (``V = 0``, ``W = W_r``) with the friction fully mobilised. Returns
+    ``(V, Ω, W, T, W_f, BACKWARD)``."""
     V = Vf - a_u * W_fs
     if V > 0.0:
+        if held:
+            return 0.0, Wf_ + a_t * arm * W_fs, W_r, -arm * W_fs, W_fs, BACKWARD
         wf = W_fs
     else:
         V = Vf

@@ -137,6 +137,11 @@ class BitConfig(_Frozen):
     blades: int = Field(4, ge=1, le=64, description="number of blades n")
     wear_flat_length: float = Field(1.2e-3, ge=0, description="total wear-flat length ℓ [m]")
     gamma: float = Field(1.0, gt=0, description="wear-flat orientation/distribution number γ [-]")
+    backward_axial: Literal["filippov", "held"] = Field(
+        "filippov",
+        description="axial law while the bit turns backwards: filippov (the wear flats alone bear it, W <= W_fs: "
+        "pushed harder it sinks without cutting; docs/MODEL.md) | held (the rock holds a bit pushed down, as in stick)",
+    )
 
 
 class RockConfig(_Frozen):

@@ -161,3 +161,21 @@ def test_rock_surface_is_cut_forward_only_and_read_one_blade_back():
 def test_negative_depth_of_cut_is_bouncing(law):
     V, Om, W, T, wf, reg = call(law, -0.02, 12.0, -1e-6)
     assert reg == BOUNCE and W == 0.0 and T == 0.0 and V == -0.02 and Om == 12.0
+
+
+def test_held_backward_axial_law_keeps_a_bit_pushed_down_from_sinking(paper):
+    held = BitRockLaw.from_config(paper.replace(**{"bit.backward_axial": "held"}))
+    filippov = BitRockLaw.from_config(paper)
+    d, Wf = 1e-3, -A_T * 1.5 * filippov.T_fs
+    Vf = A_U * 3.0 * filippov.W_fs  # the string pushes with 3 W_fs
+    sink = solve_bit(filippov.array(), Vf, Wf, A_U, A_T, d, True, False)
+    hold = solve_bit(held.array(), Vf, Wf, A_U, A_T, d, True, False)
+    assert sink[5] == hold[5] == BACKWARD
+    assert sink[0] > 0 and sink[2] == pytest.approx(filippov.W_fs)  # docs/MODEL.md: it sinks against W_fs
+    assert hold[0] == 0.0 and hold[2] == pytest.approx(3.0 * filippov.W_fs)  # the rock holds it
+    assert hold[3] == pytest.approx(-filippov.T_fs) and hold[1] == pytest.approx(sink[1])
+    # pulled up, both laws let it go (no contact force)
+    up = solve_bit(held.array(), -0.01, Wf, A_U, A_T, d, True, False)
+    assert up[5] == BACKWARD and up[0] == -0.01 and up[2] == 0.0
+    with pytest.raises(ValueError, match="backward_axial"):
+        BitRockLaw(0.1, 4, 1e-3, 1.0, 60e6, 0.6, 60e6, 0.6, backward_axial="stuck")

@@ -290,3 +290,24 @@ def test_env_drills_on_through_bounce_and_prices_it():
         env.step([0.0, 0.0])
     env.reset(seed=1)
     env.step([0.0, 0.0])
+
+
+def test_sinking_while_turning_backwards_and_the_held_alternative_at_20kN_60rpm(paper):
+    """docs/MODEL.md's backward rotation lets the wear flats alone bear the bit (W <= W_fs), so a bit
+    pushed harder sinks without cutting. At 20 kN / 60 rpm it sinks tens of centimetres while
+    turning backwards and the run runs away (measured: flights of metres, bit speeds beyond
+    10^4 rpm, the string wound up by tens of turns). With ``bit.backward_axial: held`` the rock holds
+    the bit as in torsional stick and the point is a bounded bouncing limit cycle that converges in
+    the step: 42 % off bottom, flights of 4–6 cm, bit speed −230 to 371 rpm, 0.451 Hz."""
+    r = simulate(paper, wob_kn=20, rpm=60, duration=60, sample_dt=0.002)
+    back = r.regime == BACKWARD
+    sunk = np.diff(r.bit_depth)[back[1:]].sum()
+    assert sunk > 0.1  # more than 10 cm drilled down without cutting
+    held = paper.replace(**{"bit.backward_axial": "held"})
+    m = {}
+    for dt in (2e-3, 1e-3):
+        h = simulate(held, wob_kn=20, rpm=60, duration=400, dt=dt)
+        assert h.summary["max_flight_m"] < 0.1 and abs(h.summary["min_bit_rpm"]) < 500 and h.bit_rpm.max() < 500
+        m[dt] = (h.summary["off_bottom_fraction"], h.metrics(t_from=200)["dominant_frequency_hz"])
+    assert m[2e-3][0] > 0.3
+    assert abs(m[2e-3][0] / m[1e-3][0] - 1) < 0.05 and abs(m[2e-3][1] / m[1e-3][1] - 1) < 0.05
