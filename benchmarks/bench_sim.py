@@ -39,7 +39,7 @@ def real_time_factor(model: str, duration: float, repeat: int, dt: float | None,
         t0 = time.perf_counter()
         taken = sys_.advance(n, omega, st.hook_load, out=out, out_every=every)
         best = min(best, time.perf_counter() - t0)
-        assert taken == n, "the benchmark run bounced"
+        assert taken == n, "the benchmark run stopped early"
     return duration / best, best
 
 

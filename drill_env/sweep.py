@@ -154,7 +154,8 @@ CELL_KEYS = (
     "off_bottom_fraction", "liftoffs", "backward_fraction",
 )
 # time off bottom [fraction] at which the map draws the contours of the bouncing region
-OFF_BOTTOM_LEVELS = (0.001, 0.01, 0.1)
+OFF_BOTTOM_LEVELS = (0.001, 0.1)
+STALLED_COLOR = "#b2182b"  # cells whose metric is not finite: the bit stalled (mean speed <= 0 in a window)
 DONE_STATUSES = ("ok", "bounced")  # what a resumed sweep keeps ("error" cells are retried)
 BOUNCED_COLOR = "#f4a582"  # bounced cells on the map
 
@@ -1227,9 +1228,10 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
         obf = np.where(np.isfinite(OB), OB, 0.0)
         if xv.size >= 2 and yv.size >= 2 and np.nanmax(obf) > OFF_BOTTOM_LEVELS[0]:
             levels = [lv for lv in OFF_BOTTOM_LEVELS if lv < np.nanmax(obf)]
-            cs = ax.contour(xv, yv, np.ma.masked_invalid(OB), levels=levels, colors=BOUNCED_COLOR, linewidths=[2.4, 1.6, 1.0][: len(levels)])
+            cs = ax.contour(xv, yv, np.ma.masked_invalid(OB), levels=levels, colors=BOUNCED_COLOR, linewidths=[2.4, 1.0][: len(levels)])
             ax.clabel(cs, fmt=lambda v: f"{100 * v:g} %", fontsize=7, colors=BOUNCED_COLOR)
-            handles.append(Line2D([], [], color=BOUNCED_COLOR, lw=2.0, label="time off bottom (bit bouncing): 0.1 / 1 / 10 % contours"))
+            handles.append(Line2D([], [], color=BOUNCED_COLOR, lw=2.0,
+                                  label="time off bottom (bit bouncing): " + " / ".join(f"{100 * lv:g}" for lv in OFF_BOTTOM_LEVELS) + " % contours"))
         # mark the cells' class: hatch = stopped at a bounce (on_bounce: stop; its metrics cover
         # only the run until then, so the colour would mislead: a fixed colour instead), cross = the
         # bit left the rock in the second half, dot = torsional stick in the second half
@@ -1238,12 +1240,17 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
                 w, h = xe[i + 1] - xe[i], ye[j + 1] - ye[j]
                 if st[j, i] == "bounced":
                     ax.add_patch(Rectangle((xe[i], ye[j]), w, h, facecolor=BOUNCED_COLOR, hatch="///", edgecolor="0.45", lw=0))
-                elif OB[j, i] > 0:
+                    continue
+                if st[j, i] == "ok" and not np.isfinite(Z[j, i]):
+                    ax.add_patch(Rectangle((xe[i], ye[j]), w, h, facecolor=STALLED_COLOR, hatch="xx", edgecolor="0.3", lw=0))
+                if OB[j, i] > 0:
                     ax.plot(xv[i], yv[j], "x", color=BOUNCED_COLOR, ms=3.5, mew=1.0)
                 elif S[j, i] == 1:
                     ax.plot(xv[i], yv[j], ".", color="white", ms=3)
         if (st == "bounced").any():
             handles.append(Patch(facecolor=BOUNCED_COLOR, hatch="///", edgecolor="0.45", label="bit bounced: run stopped (on_bounce: stop)"))
+        if ((st == "ok") & ~np.isfinite(Z)).any():
+            handles.append(Patch(facecolor=STALLED_COLOR, hatch="xx", edgecolor="0.3", label="not finite: the bit stalled (mean speed <= 0 in a window)"))
         if (obf > 0).any():
             handles.append(Line2D([], [], ls="", marker="x", color=BOUNCED_COLOR, label="bit off bottom in the 2nd half"))
         if (S == 1).any():
@@ -1283,7 +1290,7 @@ def _parser() -> argparse.ArgumentParser:
             "off_bottom_fraction, liftoffs) | bounced (only with --param numerics.on_bounce=stop: the run stopped at the "
             "first lift-off and its metrics cover what was simulated) | invalid (configuration rejected, e.g. weight-on-bit "
             "not above W_fs = a l sigma = 7.776 kN in the paper case; not run) | error (retried on "
-            "resume). Map: dashed, the 0.5 contour of [stuck_fraction > 0 or off_bottom_fraction > 0]; orange, the time off bottom (0.1/1/10 %%). Resume: rerun "
+            "resume). Map: dashed, the 0.5 contour of [stuck_fraction > 0 or off_bottom_fraction > 0]; orange, the time off bottom (0.1/1/10 per cent). Resume: rerun "
             "the same command; finished cells are kept in OUT.partial.jsonl (and OUT) and skipped if the "
             "settings match. A cell is the configuration it runs, whether a value comes from --config or --param. "
             "The grid may grow, but a run that would drop finished cells from OUT (a smaller or other grid, "

@@ -40,9 +40,11 @@ class DrillStringEnv(gym.Env):
     ## Description
     A vertical drillstring (1000 m of drill pipe above a 200 m bottom-hole assembly, Germay, Denoël &
     Detournay 2009) is discretised by 58 axial and 58 torsional finite elements and integrated at
-    2 ms (``DrillStringLumped-v0``: the two-degree-of-freedom RGD model, same interface, ~20× faster
+    2 ms (``DrillStringLumped-v0``: the two-degree-of-freedom RGD model, same interface, about 2.6× faster
     physics). The bit cuts rock by the Richard–Germay–Detournay law: cutting forces proportional to a
-    regenerative depth of cut, wear-flat friction, torsional stick and bit bouncing. At the rig a top
+    regenerative depth of cut (the bit depth below the rock surface the previous blade left),
+    wear-flat friction, torsional stick, backward rotation and bit bouncing (the bit lifts off,
+    flies and lands on the surface it left; the episode goes on). At the rig a top
     drive of inertia ``J_td`` turns the string through a stiff PI speed loop with a four-quadrant
     torque limit (it brakes as well as drives), and the hook holds the string with the hook load.
     Left alone, the string settles into torsional stick-slip at its first torsional mode (0.45 Hz):
@@ -62,7 +64,7 @@ class DrillStringEnv(gym.Env):
     the rate of penetration over its nominal value), and a sustained speed offset costs
     ``reward_speed_deviation`` (on a 10 s average of the set-point, so the fast zero-mean speed
     modulation that torque feedback needs is free). Raising the weight raises the drilling rate and
-    the risk of bit bouncing, which ends the episode: a real trade-off.
+    the risk of bit bouncing, which the reward prices by the time off bottom: a real trade-off.
 
     ## Action space
     ``Box(-1, 1, (2,), float32)``; values outside ``[-1, 1]`` are clipped, a NaN or infinite value
@@ -84,7 +86,7 @@ class DrillStringEnv(gym.Env):
     index).
 
     ## Observation space
-    ``Box(-10, 10, (18,), float32)`` (10 entries with ``downhole=False``); every entry is clipped to
+    ``Box(-10, 10, (19,), float32)`` (10 entries with ``downhole=False``); every entry is clipped to
     ±10. Interval statistics are over the physics steps of the last control interval.
 
     | Num | Observation | Unit | Scale (obs = value / scale) |
@@ -107,10 +109,11 @@ class DrillStringEnv(gym.Env):
     | 15 | depth of cut, mean (downhole) | m/rev | 0.001 |
     | 16 | bit axial velocity, mean (downhole) | m/s | 0.01 |
     | 17 | fraction of the interval in torsional stick (downhole) | – | 1 |
+    | 18 | fraction of the interval off bottom, bit bouncing (downhole) | – | 1 |
 
-    Entries 10–17 are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
+    Entries 10–18 are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
     multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``obs_noise = σ`` Gaussian
-    noise of standard deviation σ (observation units) is added to the measured entries 0–3 and 10–17.
+    noise of standard deviation σ (observation units) is added to the measured entries 0–3 and 10–18.
 
     ## Rewards
     Per interval, ``reward = Σ reward_*`` (each term is in ``info``)::
@@ -120,14 +123,21 @@ class DrillStringEnv(gym.Env):
         reward_stuck           = −w_stuck · (fraction of the interval in torsional stick)
         reward_speed_deviation = −w_speed_deviation · ((avg_10s(Ω_sp) − Ω_nom) / rpm_band)²
         reward_action          = −w_action · ((Δa_0/2)² + (Δa_1/2)²)
-        reward_bounce          = −bounce_penalty when the bit bounces (terminates)
+        reward_off_bottom      = −w_off_bottom · (fraction of the interval off bottom: bit bouncing)
+        reward_backward        = −w_backward · (fraction of the interval turning backwards)
+        reward_bounce          = −bounce_penalty at the lift-off that ends the episode (terminate_on_bounce=True only)
 
     Defaults: ``w_rop = w_fluctuation = w_stuck = w_speed_deviation = 1``, ``w_action = 0.1``,
-    ``bounce_penalty = 100``. Steady drilling at the nominal set-points earns +1 per interval;
-    developed stick-slip costs about 0.3–0.5 in fluctuation and a few per cent in stuck time. ``info``
-    also holds the interval's metrics: ``stick_slip_index`` ((max − min)/(2 mean) of bit speed over
-    the interval), ``stuck_fraction``, ``rop_m_per_h``, ``mse_mpa`` (mechanical specific energy),
-    ``bit_rpm_mean``, ``rig_rpm_setpoint``, ``surface_wob_kn``, ``bounced``, ``backward_rotation``.
+    ``w_off_bottom = w_backward = 2`` (a bit off bottom neither cuts nor is steered, and its landings
+    and backward turns damage the cutters: twice the cost of the same time stuck), ``bounce_penalty
+    = 100``. Steady drilling at the nominal set-points earns +1 per interval; developed stick-slip
+    costs about 0.3–0.5 in fluctuation and a few per cent in stuck time. The reward is computed with
+    its terms in one place (the numba kernel), so single and batched envs give the same bits.
+    ``info`` also holds the interval's metrics: ``stick_slip_index`` ((max − min)/(2 mean) of bit
+    speed over the interval), ``stuck_fraction``, ``off_bottom_fraction``, ``backward_fraction``,
+    ``rop_m_per_h``, ``mse_mpa`` (mechanical specific energy), ``bit_rpm_mean``,
+    ``rig_rpm_setpoint``, ``surface_wob_kn``, ``bounced`` (the bit was off bottom in the interval),
+    ``backward_rotation`` (it turned backwards in the interval).
 
     ## Starting state
     A scenario is drawn from ``np_random``: nominal speed U(40, 70) rev/min, nominal surface
@@ -135,7 +145,7 @@ class DrillStringEnv(gym.Env):
     μ U(0.5, 0.65), first-mode perturbation U(0.5, 1) rad. From steady drilling plus the perturbation,
     a warm-up at the nominal set-points with the stiff drive is simulated until the first torsional
     stick plus ``warmup_settle`` = 30 s (waiting at most ``warmup_max`` = 150 s for the stick); a draw
-    whose warm-up bounces or never sticks is redrawn (``warmup_attempts`` = 20; if none is left the
+    whose warm-up leaves the rock (bit bounce) or never sticks is redrawn (``warmup_attempts`` = 20; if none is left the
     last draw starts in steady drilling, ``info["warmup_status"]`` says so). Measured over 30 seeds:
     1.6 draws and 100 s of simulated warm-up on average, 30–45 ms per reset (finite elements;
     lumped: 1.2 draws, 4 ms). With constant set-points, 20 of 20 seeds stick within the 30 s episode
@@ -150,9 +160,12 @@ class DrillStringEnv(gym.Env):
     ``gymnasium.error.ResetNeeded``.
 
     ## Episode end
-    Termination: the bit bounces (depth of cut < 0, where the model ends, as in the paper), with
-    ``reward_bounce``. Truncation: the time limit of the registration only (3000 steps = 30 s,
-    about 13 stick-slip periods).
+    Termination: none by default; the bit drills on through bit bouncing and backward rotation,
+    which the reward prices (``reward_off_bottom``, ``reward_backward``). With
+    ``terminate_on_bounce=True`` (the v0 ending of drill-env 0.1) the first lift-off (depth of cut
+    < 0) ends the episode with ``reward_bounce``, and ``step`` then raises
+    ``gymnasium.error.ResetNeeded`` until ``reset``. Truncation: the time limit of the registration
+    (3000 steps = 30 s, about 13 stick-slip periods).
 
     ## Arguments
     ``gym.make("DrillString-v0", **kwargs)``; every keyword is a field of
@@ -179,7 +192,13 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
-    * v0: initial version.
+    * v0 (drill-env 0.2): the bit drills on through bit bouncing (rock surface under the blades) and
+      turns backwards when the string torque falls below ``−T_fs``; no termination by default
+      (``terminate_on_bounce``); reward terms ``reward_off_bottom`` and ``reward_backward``;
+      observation entry 18 (time off bottom); info ``off_bottom_fraction``, ``backward_fraction``.
+      Policies trained on drill-env 0.1 keep their 18-entry observation (``agents.sb3_policy``).
+    * v0 (drill-env 0.1): initial version; episodes ended at the first bit bounce, and a stuck bit
+      was held whatever the torque (backward rotation only flagged).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
