@@ -79,3 +79,21 @@ def test_lumped_model_from_cli(tmp_path):
 def test_help(module):
     r = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and "usage" in r.stdout
+
+
+def test_cli_reports_backward_rotation_and_keeps_the_torque_in_the_friction_band(tmp_path, capsys):
+    # issue 12, item 4: a 10 rad perturbation used to say "status ok" with -9,359 N m held on the bit
+    out = tmp_path / "back.npz"
+    assert main(["--duration", "10", "--perturbation", "10", "--out", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    frac = float(re.search(r"turning backwards ([0-9.]+)%", text).group(1))
+    lowest = float(re.search(r"lowest bit speed (-?[0-9.]+) rpm", text).group(1))
+    assert frac > 1.0 and lowest < 0.0
+    from drill_env.bit_rock import BitRockLaw
+    from drill_env.config import default_config
+
+    T_fs = BitRockLaw.from_config(default_config()).T_fs
+    with np.load(out) as z:
+        assert z["backward"].any()
+        assert z["tob"].min() >= -T_fs * (1 + 1e-9)
+        assert json.loads(str(z["summary"]))["min_tob"] >= -T_fs * (1 + 1e-9)
