@@ -9,14 +9,4 @@ trained Stable-Baselines3 models (:mod:`agents.sb3_policy`), compared by :mod:`a
 from .base import DOWNHOLE, SURFACE, Controller, ObservationSetError, Tuning
 from .controllers import CONTROLLERS, make_controller
 
-
-def __getattr__(name):
-    # drill_env.sweep looks up SWEEP_CONTROLLERS; import the runners only when asked
-    if name == "SWEEP_CONTROLLERS":
-        from .sweep import SWEEP_CONTROLLERS
-
-        return SWEEP_CONTROLLERS
-    raise AttributeError(name)
-
-
 __all__ = ["CONTROLLERS", "Controller", "DOWNHOLE", "ObservationSetError", "SURFACE", "Tuning", "make_controller"]

@@ -1,6 +1,7 @@
 """Cell runners that put the controllers of :mod:`agents` into stability maps.
 
-``python -m drill_env.sweep ... --controller NAME`` finds these through ``agents.SWEEP_CONTROLLERS``.
+``python -m drill_env.sweep ... --controller NAME`` finds these through the entry points of the
+group ``drill_env.sweep_controllers`` that ``pyproject.toml`` declares, one ``run_NAME`` per name.
 Each cell runs the Gymnasium environment (top drive, 0.01 s control interval) for the sweep's
 duration with the cell's weight-on-bit and rotary speed as the nominal set-points, starting from
 steady drilling plus the sweep's perturbation (``warmup=False``), the cell's rock (ε, μ) pinned,
@@ -126,12 +127,21 @@ def run_controller(name: str, cfg, *, duration: float, perturbation: float, samp
                          {"controller": name, "env_kwargs": env_kwargs})
 
 
+def _description(name: str) -> str:
+    if name == "top_drive":
+        return "constant set-points on the stiff top drive"
+    if name.endswith("_drive"):
+        return f"the env's top drive running {name[: -len('_drive')]} at every step"
+    return f"agents controller {name!r} on the stiff top drive"
+
+
 def _runner(name: str):
     def run(cfg, *, duration, perturbation, sample_dt, options=None):
         return run_controller(name, cfg, duration=duration, perturbation=perturbation, sample_dt=sample_dt, options=options)
 
-    run.__name__ = f"run_{name}"
-    run.__doc__ = f"Sweep cell runner of ``--controller {name}`` (see :func:`run_controller`)."
+    run.__name__ = run.__qualname__ = f"run_{name}"
+    # its first line is what ``python -m drill_env.sweep --list-controllers`` shows
+    run.__doc__ = f"{_description(name)}.\n\nSweep cell runner of ``--controller {name}`` (see :func:`run_controller`)."
     return run
 
 
@@ -144,9 +154,6 @@ def _names() -> list[str]:
 for _n in _names():
     globals()[f"run_{_n}"] = _runner(_n)
 
-#: ``--controller`` names for :mod:`drill_env.sweep` (module:function targets, resolved in workers)
-SWEEP_CONTROLLERS = {
-    n: (f"agents.sweep:run_{n}", "constant set-points on the stiff top drive" if n == "top_drive" else
-        (f"the env's top drive running {n[:-6]} at every step" if n.endswith("_drive") else f"agents controller {n!r} on the stiff top drive"))
-    for n in _names()
-}
+#: ``--controller`` names for :mod:`drill_env.sweep`: name -> (``module:function`` target,
+#: description); ``pyproject.toml`` declares the same names as entry points
+SWEEP_CONTROLLERS = {n: (f"agents.sweep:run_{n}", _description(n)) for n in _names()}

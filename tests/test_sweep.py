@@ -103,9 +103,9 @@ def test_cells_at_or_below_the_wear_flat_threshold():
         sw.sweep(None, {"wob": "5,7"}, **TINY_RUN)
 
 
-def test_controller_registry():
+def test_controller_registry(sweep_entry_points):
     assert sw.get_controller("none").target == sw.get_controller("constant").target
-    # agents/ declares its controllers (agents.SWEEP_CONTROLLERS); a planned name it lacks is explained
+    # agents/ declares its controllers (entry points in pyproject.toml); a planned name it lacks is explained
     assert sw.get_controller("z_torque").target == "agents.sweep:run_z_torque"
     with pytest.raises(sw.SweepError, match="controller 'pid' is not available yet.*available: .*constant.*z_torque"):
         sw.get_controller("pid")
@@ -119,6 +119,85 @@ def test_controller_registry():
         assert a.cells == b.cells and a.settings["controller"] == "test_plain"
     finally:
         sw._REGISTRY.pop("test_plain")
+
+
+def _entry_points(monkeypatch, declared):
+    import importlib.metadata as md
+
+    eps = md.EntryPoints(md.EntryPoint(n, v, sw.ENTRY_POINT_GROUP) for n, v in declared.items())
+    real = md.entry_points
+    monkeypatch.setattr(md, "entry_points", lambda **kw: eps if kw.get("group") == sw.ENTRY_POINT_GROUP else real(**kw))
+
+
+def test_controllers_are_discovered_through_entry_points(monkeypatch):
+    _entry_points(monkeypatch, {"plugged": "drill_env.sweep:run_constant", "none": "nowhere:else"})
+    regs = sw.available_controllers()
+    assert regs["plugged"].target == "drill_env.sweep:run_constant" and regs["plugged"].source.startswith("entry point")
+    assert regs["none"].target == "drill_env.sweep:run_constant"  # a registered name wins over an entry point
+    assert "plugged" not in sw.available_controllers(discover=False)
+    a = sw.sweep(None, {"wob": "12.5"}, controller="plugged", workers=1, **TINY_RUN)
+    b = sw.sweep(None, {"wob": "12.5"}, controller="none", workers=1, **TINY_RUN)
+    assert a.cells == b.cells and a.settings["controller"] == "plugged"
+    # nothing is imported to list them: the description comes from the runner's docstring when asked
+    assert regs["plugged"].describe().startswith("Cell runner of the ``none``/``constant`` controllers")
+    assert "plugged" in sw._parser().format_help()
+    # a plug-in whose runner cannot be imported fails before any cell runs
+    _entry_points(monkeypatch, {"broken": "no_such_module:run"})
+    with pytest.raises(sw.SweepError, match=r"controller 'broken': its runner no_such_module:run cannot be loaded \(ModuleNotFoundError"):
+        sw.sweep(None, {"wob": "12.5"}, controller="broken", workers=1, **TINY_RUN)
+
+
+def test_planned_controller_message_says_how_one_plugs_in(monkeypatch):
+    _entry_points(monkeypatch, {})
+    with pytest.raises(sw.SweepError) as exc:
+        sw.get_controller("pid")
+    msg = str(exc.value)
+    assert "available: constant, none" in msg
+    assert '[project.entry-points."drill_env.sweep_controllers"] pid = "module:function"' in msg
+    assert "drill_env.sweep.register_controller('pid'" in msg
+
+
+def _doubled_perturbation(cfg, *, duration, perturbation, sample_dt, options=None):
+    """A runner passed in as a function (module level: the process pool pickles it by reference)."""
+    return sw.run_constant(cfg, duration=duration, perturbation=2 * perturbation, sample_dt=sample_dt, options=options)
+
+
+def test_controller_passed_as_a_function():
+    ref = sw.sweep(None, TINY, perturbation=0.02, workers=1, **TINY_RUN)
+    serial = sw.sweep(None, TINY, controller=_doubled_perturbation, workers=1, **TINY_RUN)
+    pooled = sw.sweep(None, TINY, controller=_doubled_perturbation, workers=2, **TINY_RUN)
+    assert serial.cells == ref.cells == pooled.cells and pooled.run["workers"] == 2
+    assert serial.settings["controller"] == f"{__name__}:_doubled_perturbation"
+    sw.register_controller("test_fn", _doubled_perturbation)
+    try:
+        assert sw.sweep(None, TINY, controller="test_fn", workers=1, **TINY_RUN).cells == ref.cells
+    finally:
+        sw.unregister_controller("test_fn")
+    assert "test_fn" not in sw.available_controllers(discover=False)
+    with pytest.raises(TypeError, match="'module:function' or a function"):
+        sw.register_controller("bad", 42)
+
+
+def test_drill_env_never_imports_agents():
+    import ast
+    from pathlib import Path
+
+    import drill_env
+
+    root = Path(drill_env.__file__).resolve().parent
+    offenders = []
+    for f in sorted(root.rglob("*.py")):
+        tree = ast.parse(f.read_text(), str(f))
+        for node in ast.walk(tree):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            elif isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(node.func, "id", "")) == "import_module":
+                names = [a.value for a in node.args if isinstance(a, ast.Constant) and isinstance(a.value, str)]
+            offenders += [f"{f.relative_to(root)}: {n}" for n in names if n == "agents" or n.startswith("agents.")]
+    assert offenders == []
 
 
 # ---------------------------------------------------------------------------- backends
@@ -231,8 +310,10 @@ def test_paper_trend_on_the_fe_map(tmp_path, capsys):
 def test_module_cli_help_and_run(tmp_path):
     helptext = subprocess.run([sys.executable, "-m", "drill_env.sweep", "--help"], capture_output=True, text=True, check=True).stdout
     for opt in ["--config", "--wob", "--rpm", "--param", "--duration", "--model", "--controller", "--metric", "--backend",
-                "--workers", "--ray-address", "--out", "--plot", "--restart", "--strict"]:
+                "--workers", "--ray-address", "--out", "--plot", "--restart", "--strict", "--list-controllers"]:
         assert opt in helptext, opt
+    listing = subprocess.run([sys.executable, "-m", "drill_env.sweep", "--list-controllers"], capture_output=True, text=True, check=True).stdout
+    assert "none" in listing and "plain simulate" in listing
     out = tmp_path / "cli.json"
     r = subprocess.run(
         [sys.executable, "-m", "drill_env.sweep", "--wob", "12.5,15", "--model", "lumped", "--duration", "20",

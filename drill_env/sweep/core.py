@@ -1,0 +1,298 @@
+""":func:`sweep`: plan the cells of a grid, reuse the finished ones, run the rest, write the result."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from .._cli import output_file_problem
+from ..config import ConfigError, DrillConfig, load_config
+from .cells import T_FROM_FRACTION, blank_record
+from .grid import AXIS_ALIASES, Axis, SweepError, make_axis
+from .registry import ControllerSpec, Runner, get_controller, resolve_runner, target_name
+from .run import open_executor, run_tasks
+from .store import FORMAT, append_cell, atomic_write, checkpoint_path, json_default, load_previous, open_checkpoint, physics_key
+
+__all__ = ["DEFAULT_DURATION", "SweepResult", "sweep"]
+
+DEFAULT_DURATION = 400.0  # s: the paper-case trend is settled (first sticks at 36-96 s; metrics over 200-400 s)
+
+
+@dataclasses.dataclass
+class SweepResult:
+    """Cells (grid order), settings, and how the run went (backend, workers, timing)."""
+
+    cells: list[dict]
+    settings: dict
+    run: dict
+
+    def to_dict(self) -> dict:
+        return {"format": FORMAT, "settings": self.settings, "run": self.run, "cells": self.cells}
+
+    @classmethod
+    def load(cls, path: str | Path) -> "SweepResult":
+        d = json.loads(Path(path).read_text())
+        return cls(d["cells"], d["settings"], d.get("run", {}))
+
+    @property
+    def axes(self) -> list[Axis]:
+        return [Axis(a["path"], tuple(a["values"])) for a in self.settings["axes"]]
+
+    def cell(self, **values: Any) -> dict:
+        """The cell at the given values (``wob=15, rpm=60`` or paths as keywords via ``**{...}``)."""
+        want = {AXIS_ALIASES.get(k, k): v for k, v in values.items()}
+        for c in self.cells:
+            if all(c["params"].get(k) == v for k, v in want.items()):
+                return c
+        raise KeyError(values)
+
+    def plot(self, path: str | Path | None = None, metric: str = "stick_slip_index", title: str | None = None):
+        """:func:`drill_env.plotting.plot_sweep` of this result."""
+        from ..plotting import plot_sweep
+
+        return plot_sweep(self, path, metric, title)
+
+
+def _package():
+    # run_cell and code_fingerprint are looked up on drill_env.sweep when a sweep starts, so that
+    # replacing them there (a test double, instrumentation) is what runs
+    return sys.modules[__package__]
+
+
+def _settings(base: DrillConfig, axes: list[Axis], duration: float, perturbation: float, sample_dt: float,
+              controller: str, options: Mapping | None) -> dict:
+    from .. import __version__
+
+    return {
+        "format": FORMAT,
+        "drill_env_version": __version__,
+        "code_fingerprint": _package().code_fingerprint(),
+        "model": base.model,
+        "duration_s": float(duration),
+        "perturbation_rad": float(perturbation),
+        "sample_dt_s": float(sample_dt),
+        "controller": controller,
+        "controller_options": dict(options or {}),
+        "metrics_window": f"t_from = {T_FROM_FRACTION} x end time (second half of what was simulated)",
+        "boundary": "stuck_fraction > 0 or off_bottom_fraction > 0 (second half)",
+        "axes": [{"path": a.path, "name": a.name, "values": list(a.values)} for a in axes],
+        "config": base.to_dict(),
+    }
+
+
+def _check_run(base: DrillConfig, duration: float, perturbation: float, sample_dt: float, backend: str, workers: int | None) -> None:
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise SweepError(f"duration = {duration!r} s must be a positive finite number")
+    if not math.isfinite(perturbation):
+        raise SweepError(f"perturbation = {perturbation!r} rad must be finite")
+    every = round(sample_dt / base.numerics.dt)
+    if every < 1 or abs(every * base.numerics.dt - sample_dt) > 1e-9 * max(sample_dt, 1.0):
+        raise SweepError(f"sample_dt = {sample_dt} s must be a whole multiple of the step numerics.dt = {base.numerics.dt} s")
+    if sample_dt > duration / 2:
+        raise SweepError(
+            f"sample_dt = {sample_dt:g} s is too long for duration = {duration:g} s: a cell would hold fewer than two "
+            f"samples (valid range: numerics.dt <= sample_dt <= duration / 2 = {duration / 2:g} s)"
+        )
+    if backend not in ("local", "ray"):
+        raise SweepError(f"backend = {backend!r}: choose local or ray")
+    if workers is not None and workers < 1:
+        raise SweepError(f"workers = {workers} must be at least 1")
+
+
+def _controller(controller: str | ControllerSpec | Runner) -> ControllerSpec:
+    spec = get_controller(controller)
+    try:  # here, so that a runner that cannot be imported fails once, before any cell
+        resolve_runner(spec.target)
+    except Exception as exc:
+        raise SweepError(
+            f"controller {spec.name!r}: its runner {target_name(spec.target)} cannot be loaded ({type(exc).__name__}: {exc})"
+        ) from exc
+    return spec
+
+
+def _axes(axes: Mapping[str, Any] | Sequence[Axis] | None, base: DrillConfig) -> list[Axis]:
+    if axes is None or len(axes) == 0:
+        raise SweepError("nothing to sweep: give at least one axis (--wob, --rpm or --param PATH=VALUES)")
+    axis_list = [make_axis(p, s, base) for p, s in axes.items()] if isinstance(axes, Mapping) else list(axes)
+    paths = [a.path for a in axis_list]
+    dup = sorted({p for p in paths if paths.count(p) > 1})
+    if dup:
+        raise SweepError(f"configuration path {dup[0]!r} is swept twice (--wob is operation.wob_kn, --rpm is operation.rpm)")
+    return axis_list
+
+
+def _plan(base: DrillConfig, axes: list[Axis], task_fields: Mapping[str, Any], strict: bool,
+          log: Callable[[str], None]) -> tuple[list[dict], list[dict], int]:
+    """One validated configuration per cell: (cells in grid order, tasks, number of invalid cells).
+    An invalid cell's record is final; a valid cell's is a placeholder until it runs or resumes."""
+    cells: list[dict] = []
+    tasks: list[dict] = []
+    first_err = None
+    paths = [a.path for a in axes]
+    op = base.to_dict()["operation"]
+    for index, combo in enumerate(itertools.product(*(a.values for a in axes))):
+        params = dict(zip(paths, combo))
+        try:
+            cfg = base.replace(**params) if params else base
+        except ConfigError as exc:
+            first_err = first_err or (params, str(exc))
+            cells.append(blank_record(index, params, params.get("operation.wob_kn", op["wob_kn"]),
+                                      params.get("operation.rpm", op["rpm"]), "invalid", str(exc)))
+            continue
+        cells.append({"index": index, "params": params})
+        tasks.append({"index": index, "params": params, "cfg": cfg, **task_fields})
+    invalid = len(cells) - len(tasks)
+    if invalid:
+        msg = f"{invalid} of {len(cells)} cells have an invalid configuration, e.g. {first_err[0]}: {first_err[1]}"
+        if invalid == len(cells):
+            raise SweepError(f"every cell is invalid: {msg}")
+        if strict:
+            raise SweepError(msg)
+        log(f"warning: {msg}; they are recorded with status 'invalid' and not run")
+    return cells, tasks, invalid
+
+
+def _status_counts(cells: Iterable[dict]) -> dict:
+    out: dict[str, int] = {}
+    for c in cells:
+        out[c["status"]] = out.get(c["status"], 0) + 1
+    return out
+
+
+def sweep(
+    config: DrillConfig | str | Path | None = None,
+    axes: Mapping[str, Any] | Sequence[Axis] | None = None,
+    *,
+    duration: float = DEFAULT_DURATION,
+    model: str | None = None,
+    controller: str | Runner = "none",
+    controller_options: Mapping | None = None,
+    perturbation: float | None = None,
+    sample_dt: float = 0.01,
+    backend: str = "local",
+    workers: int | None = None,
+    ray_address: str | None = None,
+    ray_ship_code: bool = False,
+    out: str | Path | None = None,
+    restart: bool = False,
+    strict: bool = False,
+    progress: bool = False,
+    log: Callable[[str], None] | None = None,
+) -> SweepResult:
+    """Run every cell of the grid and return the cells (see :mod:`drill_env.sweep` for the rules).
+
+    ``axes``: ``{"wob": "10:25:16", "rpm": [60, 120], "rock.epsilon": "40e6:80e6:9"}`` (any spec
+    :func:`parse_values` accepts) or a list of :class:`Axis`. ``controller``: a registered name
+    (:func:`available_controllers`) or a cell runner function (its settings name is
+    ``module:qualname``). ``out``: JSON result file, with the resume checkpoint beside it
+    (``None``: nothing written, nothing resumed). ``workers``: processes (``local``, default all
+    cores) or CPUs of the local Ray instance (``ray``).
+    """
+    from ..simulate import DEFAULT_PERTURBATION  # imports the kernels once, here
+
+    log = log or (lambda s: None)
+    perturbation = DEFAULT_PERTURBATION if perturbation is None else float(perturbation)
+    base = config if isinstance(config, DrillConfig) else load_config(config)
+    if model is not None:
+        if model not in ("fe", "lumped"):
+            raise SweepError(f"model = {model!r}: choose fe or lumped")
+        base = base.replace(model=model)
+    _check_run(base, duration, perturbation, sample_dt, backend, workers)
+    spec = _controller(controller)
+    axis_list = _axes(axes, base)
+    settings = _settings(base, axis_list, duration, perturbation, sample_dt, spec.name, controller_options)
+    cells, tasks, invalid = _plan(base, axis_list, {
+        "target": spec.target, "duration": float(duration), "perturbation": perturbation,
+        "sample_dt": float(sample_dt), "options": dict(controller_options or {}),
+    }, strict, log)
+
+    # ---- resume
+    done: dict[str, dict] = {}
+    ck = None
+    if out is not None:
+        out = Path(out)
+        problem = output_file_problem(out, "out", make_parents=True)
+        if problem:
+            raise SweepError(problem)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        ck = checkpoint_path(out)
+        if restart:
+            for p in (out, ck):
+                if p.exists():
+                    p.unlink()
+        else:
+            done = load_previous(out, settings, tasks)
+    by_index = {c["index"]: c for c in cells}
+    todo = []
+    for t in tasks:
+        old = done.get(physics_key(settings["config"], t["params"])) if done else None
+        if old is None:
+            todo.append(t)
+            continue
+        # the old cell, placed in this grid (its axes may differ)
+        by_index[t["index"]] = {**old, "index": t["index"], "params": dict(t["params"])}
+    resumed = len(tasks) - len(todo)
+    if resumed:
+        log(f"resuming: {resumed} of {len(tasks)} cells already computed, {len(todo)} to run")
+
+    # ---- run
+    n_workers = workers or (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+    fh = open_checkpoint(ck, settings) if ck is not None and todo else None
+    bar = None
+    if progress and todo:
+        from tqdm.auto import tqdm
+
+        where = n_workers if backend == "local" or not ray_address else "cluster"
+        bar = tqdm(total=len(todo), unit="cell", desc=f"sweep {base.model} {duration:g} s ({backend}, {where})", file=sys.stderr)
+    counts = {"ok": 0, "bounced": 0, "error": 0}
+
+    def on_result(rec: dict) -> None:
+        by_index[rec["index"]] = rec
+        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
+        if fh is not None:
+            append_cell(fh, rec)
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(counts, refresh=False)
+
+    t0 = time.perf_counter()
+    used = None
+    try:
+        if todo:
+            with open_executor(backend, len(todo), n_workers, cell=_package().run_cell, ray_workers=workers,
+                               ray_address=ray_address, ray_ship_code=ray_ship_code) as executor:
+                used = executor.slots
+                run_tasks(todo, executor, on_result)
+    finally:
+        if bar is not None:
+            bar.close()
+        if fh is not None:
+            fh.close()
+    wall = time.perf_counter() - t0
+    result_cells = [by_index[i] for i in range(len(cells))]
+    run = {
+        "backend": backend,
+        "workers": used,
+        "ray_address": ray_address,
+        "cells": len(cells),
+        "cells_run": len(todo),
+        "cells_resumed": resumed,
+        "cells_invalid": invalid,
+        "wall_s": round(wall, 3),
+        "cells_per_min": round(60.0 * len(todo) / wall, 1) if todo and wall > 0 else None,
+        "status_counts": _status_counts(result_cells),
+    }
+    res = SweepResult(result_cells, settings, run)
+    if out is not None:
+        atomic_write(out, json.dumps(res.to_dict(), indent=1, default=json_default) + "\n")
+        if ck is not None and ck.exists():
+            ck.unlink()
+    return res
+
