@@ -178,6 +178,28 @@ def test_controller_passed_as_a_function():
         sw.register_controller("bad", 42)
 
 
+def test_code_fingerprint_covers_the_physics_layer(tmp_path, monkeypatch):
+    files = sw.physics_files()
+    for f in ("bit_rock.py", "integrator.py", "fem.py", "config.py", "system.py", "simulate.py", "metrics.py"):
+        assert f in files, f
+    assert not [f for f in files if f.startswith(("plotting", "sweep/", "envs/")) or f in ("vector_env.py", "sb3.py", "registration.py")], files
+    # derived from the directory: a new physics module is fingerprinted without being listed
+    from drill_env.sweep import store
+
+    fake = tmp_path / "drill_env"
+    for f in files:
+        (fake / f).parent.mkdir(parents=True, exist_ok=True)
+        (fake / f).write_bytes((store._PACKAGE_DIR / f).read_bytes())
+    (fake / "plotting.py").write_text("x = 1\n")
+    monkeypatch.setattr(store, "_PACKAGE_DIR", fake)
+    assert sw.physics_files() == files and sw.code_fingerprint() == store.code_fingerprint()
+    before = sw.code_fingerprint()
+    (fake / "plotting.py").write_text("x = 2\n")
+    assert sw.code_fingerprint() == before
+    (fake / "new_law.py").write_text("y = 1\n")
+    assert "new_law.py" in sw.physics_files() and sw.code_fingerprint() != before
+
+
 def test_drill_env_never_imports_agents():
     import ast
     from pathlib import Path

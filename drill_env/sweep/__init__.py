@@ -119,7 +119,7 @@ from .registry import (  # noqa: E402,F401  (_REGISTRY: the tests unregister by 
     unregister_controller,
 )
 from .run import ray_chunk_size  # noqa: E402
-from .store import FORMAT, cell_key, cell_physics, checkpoint_path, code_fingerprint  # noqa: E402
+from .store import FORMAT, cell_key, cell_physics, checkpoint_path, code_fingerprint, physics_files  # noqa: E402
 
 __all__ = [
     "SweepError",
@@ -142,6 +142,7 @@ __all__ = [
     "cell_physics",
     "checkpoint_path",
     "code_fingerprint",
+    "physics_files",
     "stick_slip_indicator",
     "off_bottom_value",
     "plot_sweep",

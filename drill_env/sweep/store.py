@@ -25,23 +25,39 @@ from .grid import SweepError, fmt_params
 __all__ = [
     "FORMAT", "checkpoint_path", "cell_key", "cell_physics", "physics_key", "compare_settings",
     "load_previous", "atomic_write", "open_checkpoint", "append_cell", "json_default", "code_fingerprint",
+    "physics_files", "NOT_FINGERPRINTED",
 ]
 
 FORMAT = "drill_env.sweep/1"
 
 _PACKAGE_DIR = Path(__file__).resolve().parent.parent  # drill_env/
-# the modules whose code decides a cell's numbers (a change to any of them invalidates old cells)
-_PHYSICS_MODULES = ("bit_rock", "config", "fem", "integrator", "metrics", "simulate", "system")
+#: what :func:`code_fingerprint` leaves out of drill_env/: the Gymnasium layer, the sweeps
+#: themselves, the figures and the command-line helpers (paths relative to drill_env/; a
+#: directory covers its files, ``plotting`` also a ``plotting*`` module or package)
+NOT_FINGERPRINTED = ("envs", "vector_env.py", "sb3.py", "registration.py", "sweep", "plotting", "_cli.py")
+
+
+def physics_files() -> list[str]:
+    """The source files whose code decides a cell's numbers (paths relative to ``drill_env/``):
+    every module of the physics layer, i.e. of ``drill_env/`` except :data:`NOT_FINGERPRINTED`.
+    A new physics module is included without being listed anywhere."""
+    out = []
+    for f in sorted(_PACKAGE_DIR.rglob("*.py")):
+        rel = f.relative_to(_PACKAGE_DIR)
+        first = rel.parts[0]
+        if first in NOT_FINGERPRINTED or first.startswith("plotting") or "__pycache__" in rel.parts:
+            continue
+        out.append(rel.as_posix())
+    return out
 
 
 def code_fingerprint() -> str:
-    """Short hash of the simulation code (:data:`_PHYSICS_MODULES`), kept in the settings so a
+    """Short hash of the simulation code (:func:`physics_files`), kept in the settings so that a
     sweep is not resumed across a change of the physics."""
     h = hashlib.sha256()
-    for name in _PHYSICS_MODULES:
-        f = _PACKAGE_DIR / f"{name}.py"
-        h.update(name.encode())
-        h.update(f.read_bytes() if f.exists() else b"")
+    for rel in physics_files():
+        h.update(rel.encode())
+        h.update((_PACKAGE_DIR / rel).read_bytes())
     return h.hexdigest()[:16]
 
 
