@@ -35,6 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .constants import friction_arm, wear_flat_threshold
+
 # regime codes (also written to the simulation output)
 SLIP_DOWN = 0  # Ω > 0, V > 0, d > 0: wear flats fully mobilised
 AXIAL_STICK = 1  # Ω > 0, V = 0: W_f inside [0, W_fs]
@@ -90,9 +92,11 @@ class BitRockLaw:
         self.epsilon, self.zeta, self.sigma, self.mu = epsilon, zeta, sigma, mu
         self.K_w = radius * zeta * epsilon  # W_c / d  [N/m]
         self.K_t = 0.5 * radius**2 * epsilon  # T_c / d  [N m/m]
-        self.W_fs = radius * wear_flat_length * sigma  # [N]
-        self.friction_arm = 0.5 * radius * gamma * mu  # T_f / W_f [m]
-        self.T_fs = self.friction_arm * self.W_fs  # [N m]
+        self.W_fs = wear_flat_threshold(radius, wear_flat_length, sigma)  # [N]
+        self.friction_arm = friction_arm(radius, gamma, mu)  # T_f / W_f [m]
+        # [N m]: ½ a² γ μ ℓ σ (drill_env.constants.wear_flat_torque) evaluated as arm × W_fs, the
+        # order the kernel has always used (equal to within one rounding)
+        self.T_fs = self.friction_arm * self.W_fs
 
     @classmethod
     def from_config(cls, cfg) -> "BitRockLaw":

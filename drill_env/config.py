@@ -22,6 +22,11 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
+# the stability check runs on every configuration built; fem and constants import this module for
+# types only, so the dependency goes one way (config -> fem -> constants)
+from .constants import wear_flat_threshold
+from .fem import critical_time_step
+
 __all__ = [
     "ConfigError",
     "SectionConfig",
@@ -225,7 +230,7 @@ class DrillConfig(_Frozen):
                 f"string density material.rho = {self.material.rho} kg/m^3 (valid range: "
                 f"0 <= mud_density < {self.material.rho})"
             )
-        wfs = self.bit.radius * self.bit.wear_flat_length * self.rock.sigma
+        wfs = wear_flat_threshold(self.bit.radius, self.bit.wear_flat_length, self.rock.sigma)
         if self.operation.wob_kn * 1e3 <= wfs:
             raise ValueError(
                 f"operation.wob_kn = {self.operation.wob_kn} kN does not exceed the wear-flat "
@@ -240,8 +245,6 @@ class DrillConfig(_Frozen):
                 f"(valid range: {wfs / 1e3:.4g} < wob_kn < {weight / 1e3:.4g})"
             )
         # the explicit integrator's stability limit (computed from the assembled mesh)
-        from .fem import critical_time_step  # local import: fem depends on this module
-
         dt_crit = critical_time_step(self)
         limit = self.numerics.stability_safety * dt_crit
         if self.numerics.dt > limit:

@@ -14,11 +14,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.linalg import eigh, eigh_tridiagonal
 
-from .config import DrillConfig
+from .constants import DerivedConstants, derived_constants, wear_flat_threshold, wear_flat_torque
+
+if TYPE_CHECKING:  # types only: the configuration imports this module (its stability check), not the reverse
+    from .config import DrillConfig
 
 __all__ = [
     "Mesh",
@@ -32,6 +36,7 @@ __all__ = [
     "steady_state",
     "SteadyState",
     "derived_constants",
+    "DerivedConstants",
 ]
 
 
@@ -99,54 +104,6 @@ class DrillModel:
     extras: dict = field(default_factory=dict)
 
 
-def derived_constants(cfg: DrillConfig) -> dict[str, float]:
-    """The derived numbers of MODEL.md section 2 (SI units) for a two-section string.
-
-    The first section is the drill pipe, the last the BHA.
-    """
-    m = cfg.material
-    pipe, bha = cfg.string.sections[0], cfg.string.sections[-1]
-    a, ell, n = cfg.bit.radius, cfg.bit.wear_flat_length, cfg.bit.blades
-    r = cfg.rock
-    L = cfg.string.length
-    Ap, Ab, Jp, Jb = pipe.area, bha.area, pipe.polar_moment, bha.polar_moment
-    Cp = m.G * Jp / pipe.length
-    Ib = m.rho * Jb * bha.length
-    Ip = m.rho * Jp * pipe.length
-    Mb = m.rho * Ab * bha.length
-    Mp = m.rho * Ap * pipe.length
-    Cb = m.G * Jb / bha.length
-    t_star = 2 * math.pi * math.sqrt((3 * Ib + Ip) / (3 * Cp))
-    d_star = 2 * Cp / (r.epsilon * a**2)
-    W_star = r.zeta * r.epsilon * a * d_star
-    W_fs = a * ell * r.sigma
-    T_fs = 0.5 * a**2 * cfg.bit.gamma * r.mu * ell * r.sigma
-    return {
-        "A_p": Ap,
-        "A_b": Ab,
-        "J_p": Jp,
-        "J_b": Jb,
-        "C_p": Cp,
-        "C_b": Cb,
-        "I_b": Ib,
-        "I_p": Ip,
-        "M_b": Mb,
-        "M_p": Mp,
-        "t_star": t_star,
-        "psi": r.zeta * r.epsilon * a * Ib / (Mb * Cp),
-        "psi_u": r.zeta * r.epsilon * a * L / (m.E * Ab),
-        "psi_phi": Cp * L / (m.G * Jb),
-        "W_fs": W_fs,
-        "T_fs": T_fs,
-        "beta": r.mu * cfg.bit.gamma * r.zeta,
-        "d_star": d_star,
-        "W_star": W_star,
-        "lambda": W_fs / W_star,
-        "n": float(n),
-        "impedance_pipe": Jp * math.sqrt(m.G * m.rho),
-    }
-
-
 def _fe_chain(mesh: Mesh, modulus: float, rho: float, S: np.ndarray, alpha: float, beta: float, g: float) -> Chain:
     k = modulus * S / mesh.h
     me = rho * S * mesh.h  # element mass
@@ -171,19 +128,19 @@ def build_model(cfg: DrillConfig, kind: str | None = None) -> DrillModel:
         # inertia behind t_*), hung from a torsional spring C_p; axially the hook load acts
         # directly on the BHA, so the whole buoyed string weight is applied to that single node.
         c = derived_constants(cfg)
-        I = c["I_b"] + c["I_p"] / 3.0
+        I = c.I_b + c.I_p / 3.0
         L = cfg.string.length
         ax = Chain(
-            mass=np.array([c["M_b"]]),
+            mass=np.array([c.M_b]),
             k=np.zeros(0),
             c=np.zeros(0),
-            drag=np.array([d.alpha_axial * c["M_b"]]),
+            drag=np.array([d.alpha_axial * c.M_b]),
             force=np.array([cfg.string_weight]),
         )
         to = Chain(
-            mass=np.array([c["I_p"] / 6.0, I]),
-            k=np.array([c["C_p"]]),
-            c=np.array([d.beta_torsional * c["C_p"]]),
+            mass=np.array([c.I_p / 6.0, I]),
+            k=np.array([c.C_p]),
+            c=np.array([d.beta_torsional * c.C_p]),
             drag=np.array([0.0, d.alpha_torsional * I]),
             force=np.zeros(2),
         )
@@ -315,8 +272,8 @@ def steady_state(model: DrillModel, wob: float, omega: float) -> SteadyState:
     """Steady drilling for weight-on-bit ``wob`` [N] and rotary speed ``omega`` [rad/s]."""
     cfg = model.cfg
     a, r, b = cfg.bit.radius, cfg.rock, cfg.bit
-    W_fs = a * b.wear_flat_length * r.sigma
-    T_fs = 0.5 * a**2 * b.gamma * r.mu * b.wear_flat_length * r.sigma
+    W_fs = wear_flat_threshold(a, b.wear_flat_length, r.sigma)
+    T_fs = wear_flat_torque(a, b.wear_flat_length, b.gamma, r.mu, r.sigma)
     if wob <= W_fs:
         raise ValueError(
             f"wob = {wob / 1e3:.4g} kN does not exceed the wear-flat threshold W_fs = {W_fs / 1e3:.4g} kN: "

@@ -38,7 +38,8 @@ from . import integrator as ig
 from ._cli import HelpFormatter, figure_problem, output_file_problem
 from .config import ConfigError, DrillConfig, load_config
 from .metrics import series_metrics
-from .system import DrillSystem, rad_to_rpm, rpm_to_rad
+from .system import DrillSystem
+from .units import rad_to_rpm, rpm_to_rad
 
 __all__ = ["SimulationResult", "simulate", "main", "DEFAULT_PERTURBATION"]
 

@@ -15,17 +15,11 @@ from scipy.linalg import eigh
 from . import integrator as ig
 from .bit_rock import BitRockLaw
 from .config import DrillConfig
+from .constants import DerivedConstants
 from .fem import DrillModel, SteadyState, build_model, derived_constants, steady_state
+from .units import rad_to_rpm, rpm_to_rad
 
 __all__ = ["DrillSystem", "first_torsional_mode", "rpm_to_rad", "rad_to_rpm"]
-
-
-def rpm_to_rad(rpm: float) -> float:
-    return rpm * 2.0 * math.pi / 60.0
-
-
-def rad_to_rpm(w):
-    return w * 60.0 / (2.0 * math.pi)
 
 
 def first_torsional_mode(model: DrillModel) -> np.ndarray:
@@ -72,14 +66,14 @@ class DrillSystem:
         self.cfg = cfg
         self.model = build_model(cfg)
         self.law = BitRockLaw.from_config(cfg)
-        self.constants = derived_constants(cfg)
+        self.constants: DerivedConstants = derived_constants(cfg)
         self.dt = cfg.numerics.dt
         ax, to = self.model.axial, self.model.torsion
         self.na, self.nt = ax.nodes, to.nodes
         top = cfg.top
         if top.mode == "top_drive":
-            zeta_p = cfg.string.sections[0].polar_moment * math.sqrt(cfg.material.G * cfg.material.rho)
-            kp = top.kp if top.kp is not None else 50.0 * zeta_p
+            # NORCE's Simulator4nDOF defaults: kp = 50 ζ_p, ki = 5 J_td
+            kp = top.kp if top.kp is not None else 50.0 * self.constants.zeta_p
             ki = top.ki if top.ki is not None else 5.0 * top.inertia
         else:
             kp = ki = 0.0
@@ -181,6 +175,7 @@ class DrillSystem:
         self.model = dataclasses.replace(self.model, cfg=cfg)
         self.law = BitRockLaw.from_config(cfg)
         self.law_arr = self.law.array()
+        self.constants = derived_constants(cfg)
 
     def set_drive(self, kp: float, ki: float, feedback_gain: float = 0.0, feedback_tau: float = 1.0) -> None:
         """Top-drive speed-loop gains [N m s/rad], [N m/rad] and optional torque feedback through the

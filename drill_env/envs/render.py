@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import integrator as ig
+from ..units import RPM
 from . import kernel as K
 
 WINDOW_S = 20.0
@@ -61,7 +62,7 @@ class Renderer:
             self.canvas = FigureCanvasAgg(self.fig)
             self.axes = self.fig.subplots(3, 1, sharex=True)
         d = self._series()
-        rpm = 60.0 / (2 * np.pi)
+        rpm = 1.0 / RPM  # rev/min per rad/s (plot only)
         ax1, ax2, ax3 = self.axes
         for ax in self.axes:
             ax.cla()
