@@ -13,7 +13,7 @@ time on a single environment (``gym.make(env_id, **env_kwargs)``), deterministic
 Per-episode metrics (``info`` of every 0.01 s control interval):
 
 * ``stick_slip_index``: ``(max − min) / (2 mean)`` of the bit speed (interval means) over 20 s
-  windows (:func:`drill_env.metrics.stick_slip_index`, the project's one definition), computed on
+  windows (:func:`drill_env.metrics.stick_slip_index`), computed on
   the episode after the first ``--settle`` seconds (default 10 s). Every episode starts in developed
   stick-slip (the env's warm-up), so for a 30 s episode this is the one full 20 s window 10–30 s:
   the vibration a controller leaves, not the one it inherited. An episode that ended early
@@ -22,16 +22,20 @@ Per-episode metrics (``info`` of every 0.01 s control interval):
 * ``stuck_fraction``: fraction of the episode's time the bit is in torsional stick.
 * ``rop_m_per_h``: mean rate of penetration (drilled depth / duration).
 * ``mse_mpa``: mechanical specific energy, bit work / drilled volume, summed over the control
-  intervals that drilled (per-interval ``mse × depth``).
+  intervals that drilled (per-interval ``mse × depth``; ``inf`` when none drilled, left out of the
+  summary like every non-finite value).
 * ``off_bottom_fraction``: fraction of the episode's time the bit is off bottom (bit bouncing).
 * ``bounces``: 1 if the bit left the rock at least once in the episode (its mean is the fraction
   of episodes); with ``terminate_on_bounce=True`` such an episode ends there.
 * ``backward_fraction``: fraction of the episode's time the bit turns backwards.
 * ``return``: sum of the rewards.
 
-Summary: mean over episodes and a 95 % interval (Student t over episodes; Wilson score interval for
-the bounce fraction). Paired differences against the baseline (``constant`` when evaluated, else
-the first policy) use the t interval of the per-episode differences.
+The definitions and their edge cases are those of :mod:`drill_env.metrics` (one function each).
+
+Summary: mean over episodes and a 95 % interval (Student t over episodes, ``scipy.stats.ttest_1samp``;
+Wilson score interval for the bounce fraction, ``scipy.stats.binomtest``). Paired differences
+against the baseline (``constant`` when evaluated, else the first policy) use the t interval of the
+per-episode differences (``ttest_1samp`` of the differences, the interval of ``ttest_rel``).
 """
 
 from __future__ import annotations
@@ -150,9 +154,10 @@ def model_entry(path: str, algo: str | None = None) -> Entry:
 def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Sequence[float], mse: Sequence[float],
                     rewards: Sequence[float], bounced: bool, control_dt: float, settle: float = 10.0,
                     off_bottom: Sequence[float] | None = None, backward: Sequence[float] | None = None) -> dict[str, float]:
-    """Metrics of one episode from its per-interval ``info`` values (see the module docstring);
-    ``off_bottom`` and ``backward`` are the per-interval fractions (default: none)."""
-    from drill_env.metrics import WINDOW_S, stick_slip_index
+    """Metrics of one episode from its per-interval ``info`` values (see the module docstring and,
+    for the definitions and their edge cases, :mod:`drill_env.metrics`); ``off_bottom`` and
+    ``backward`` are the per-interval fractions (default: not recorded, counted as 0)."""
+    from drill_env.metrics import WINDOW_S, fraction, interval_mse, interval_rop, stick_slip_index
 
     om = np.asarray(bit_rpm, float)
     n = om.size
@@ -164,19 +169,15 @@ def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Seque
         m = t >= settle
     else:
         m = t >= dur - WINDOW_S
-    rop = np.asarray(rop, float)
-    mse = np.asarray(mse, float)
-    ok = np.isfinite(mse) & (rop > 0)
-    depth = rop[ok].sum()
     return {
         "stick_slip_index": stick_slip_index(t[m], om[m]),
-        "stuck_fraction": float(np.mean(stuck)),
-        "rop_m_per_h": float(rop.mean()),
-        "mse_mpa": float((mse[ok] * rop[ok]).sum() / depth) if depth > 0 else float("nan"),
-        "off_bottom_fraction": float(np.mean(off_bottom)) if off_bottom is not None and len(off_bottom) else 0.0,
+        "stuck_fraction": fraction(stuck),
+        "rop_m_per_h": interval_rop(rop),
+        "mse_mpa": interval_mse(mse, rop),
+        "off_bottom_fraction": fraction(off_bottom) if off_bottom is not None and len(off_bottom) else 0.0,
         "bounces": 1.0 if bounced else 0.0,
         "return": float(np.sum(rewards)),
-        "backward_fraction": float(np.mean(backward)) if backward is not None and len(backward) else 0.0,
+        "backward_fraction": fraction(backward) if backward is not None and len(backward) else 0.0,
         "stick_slip_index_episode": stick_slip_index(t, om),
         "duration_s": float(dur),
         # the env's reward is per control interval: weight each by its length so that policies
@@ -186,7 +187,9 @@ def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Seque
 
 
 def interval95(x: Sequence[float]) -> tuple[float, float, float]:
-    """Mean and 95 % Student-t interval over episodes (NaNs dropped)."""
+    """Mean and 95 % Student-t interval over episodes (non-finite values dropped):
+    ``scipy.stats.ttest_1samp(x, 0).confidence_interval(0.95)``; ``nan`` bounds with fewer than two
+    values, all ``nan`` with none."""
     from scipy import stats
 
     a = np.asarray(x, float)
@@ -196,20 +199,21 @@ def interval95(x: Sequence[float]) -> tuple[float, float, float]:
     m = float(a.mean())
     if a.size < 2:
         return m, float("nan"), float("nan")
-    h = float(stats.t.ppf(0.975, a.size - 1) * a.std(ddof=1) / math.sqrt(a.size))
-    return m, m - h, m + h
+    if np.all(a == a[0]):  # no spread: the interval is the value (scipy's t statistic would be 0/0)
+        return m, m, m
+    ci = stats.ttest_1samp(a, 0.0).confidence_interval(0.95)
+    return m, float(ci.low), float(ci.high)
 
 
 def wilson95(k: int, n: int) -> tuple[float, float, float]:
-    """Fraction ``k/n`` and its 95 % Wilson score interval."""
+    """Fraction ``k/n`` and its 95 % Wilson score interval
+    (``scipy.stats.binomtest(k, n).proportion_ci(0.95, method="wilson")``); all ``nan`` for ``n = 0``."""
+    from scipy import stats
+
     if n == 0:
         return float("nan"), float("nan"), float("nan")
-    z = 1.959963984540054
-    p = k / n
-    den = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / den
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return p, max(0.0, c - h), min(1.0, c + h)
+    ci = stats.binomtest(int(k), int(n)).proportion_ci(0.95, method="wilson")
+    return k / n, float(ci.low), float(ci.high)
 
 
 # ---------------------------------------------------------------------------------------- evaluation

@@ -17,7 +17,6 @@ drive running that loop itself at every 2 ms step, constant set-points).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -42,30 +41,15 @@ class ControllerRun:
     meta: dict = field(default_factory=dict)
 
     def metrics(self, t_from: float = 0.0) -> dict:
-        from drill_env.metrics import dominant_frequency, onset_time, stick_slip_index
+        """Metrics from ``t_from`` on (:func:`drill_env.metrics.interval_series_metrics`) and the status."""
+        from drill_env.metrics import interval_series_metrics
+        from drill_env.units import rpm_to_rad
 
-        m = self.t >= t_from
-        if m.sum() < 2:
-            return {}
-        om = self.bit_rpm[m] * 2 * math.pi / 60
-        rop, mse = self.rop[m], self.mse[m]
-        ok = np.isfinite(mse) & (rop > 0)
-        depth = rop[ok].sum()
-        return {
-            "stick_slip_index": stick_slip_index(self.t[m], om),
-            "stuck_fraction": float(np.mean(self.stuck[m])),
-            "rop_m_per_h": float(rop.mean()),
-            "mse_mpa": float((mse[ok] * rop[ok]).sum() / depth) if depth > 0 else float("inf"),
-            "dominant_frequency_hz": dominant_frequency(self.t[m], om),
-            "omega_min": float(om.min()),
-            "omega_max": float(om.max()),
-            "omega_mean": float(om.mean()),
-            "onset_s": onset_time(self.t, self.stuck > 0),
-            "off_bottom_fraction": float(np.mean(self.off_bottom[m])),
-            "liftoffs": int(np.count_nonzero((self.off_bottom[m][1:] > 0) & (self.off_bottom[m][:-1] == 0)) + (self.off_bottom[m][0] > 0)),
-            "backward_fraction": float(np.mean(self.backward[m])),
-            "status": self.status,
-        }
+        m = interval_series_metrics(self.t, rpm_to_rad(self.bit_rpm), self.stuck, self.rop, self.mse, self.off_bottom,
+                                    self.backward, t_from)
+        if m:
+            m["status"] = self.status
+        return m
 
 
 def run_controller(name: str, cfg, *, duration: float, perturbation: float, sample_dt: float, options: Mapping | None = None) -> ControllerRun:

@@ -1,30 +1,98 @@
-"""Vibration and drilling-performance metrics of a bit-speed (and depth) time series.
+"""Vibration and drilling-performance metrics: one definition each.
 
-One definition for the whole project: the simulation API, the environment, the evaluation harness
-and the sweeps all call these functions.
+The simulation API (:meth:`drill_env.simulate.SimulationResult.metrics`, :func:`series_metrics`
+on sampled series), the environment's per-interval ``info`` (the numba kernel calls the scalar
+functions :func:`range_ratio`, :func:`rate_of_penetration`, :func:`specific_energy`), the
+controller runs of the sweeps (:func:`interval_series_metrics` on per-interval ``info`` series) and
+the evaluation harness (``agents.evaluate.episode_metrics``) all compute them here.
+
+Definitions and their edge cases (each pinned in ``tests/test_metrics.py``):
+
+* **range ratio** ``(max − min)/(2 mean)`` of bit speed over a stretch of time (one control
+  interval: the env's ``interval_stick_slip_index``): ``inf`` when the mean speed is ≤ 0 (the bit
+  stalled or turned backwards on average: no finite ratio describes it; an all-stuck stretch, mean
+  0, is such a case).
+* **stick-slip index** (:func:`stick_slip_index`): the mean of the range ratio over consecutive
+  ``WINDOW_S`` = 20 s windows; a trailing partial window shorter than half a window is ignored, a
+  window with fewer than two samples is left out; ``inf`` when any window has a mean speed ≤ 0 (the
+  sweeps mark such cells as stalled); ``nan`` when no window has two samples (an empty or one-sample
+  series: nothing measured).
+* **stuck fraction**, **time off bottom** (:func:`fraction`): the mean of the per-sample fractions
+  (a 1/0 flag per sample, or the fraction of each control interval); ``nan`` for an empty series.
+  Lift-offs count the 0 → >0 transitions, a series that starts off bottom counting one.
+* **ROP** (:func:`rate_of_penetration`): drilled depth / duration (negative when the bit rose);
+  ``nan`` for a duration ≤ 0. Over equal control intervals it is the mean of the per-interval ROP
+  (:func:`interval_rop`).
+* **MSE** (:func:`specific_energy`): bit work / drilled volume ``W / (π a² Δz)``; ``inf`` when
+  nothing was drilled (``Δz ≤ 0``), also with no work done. Over control intervals
+  (:func:`interval_mse`) it is the depth-weighted mean of the intervals that drilled, ``inf`` when
+  none did.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any, Sequence
 
 import numpy as np
+from numba import njit
 
-__all__ = ["stick_slip_index", "dominant_frequency", "onset_time", "series_metrics", "off_bottom_metrics", "WINDOW_S"]
+__all__ = [
+    "WINDOW_S",
+    "range_ratio",
+    "rate_of_penetration",
+    "specific_energy",
+    "stick_slip_index",
+    "fraction",
+    "interval_rop",
+    "interval_mse",
+    "dominant_frequency",
+    "onset_time",
+    "series_metrics",
+    "interval_series_metrics",
+    "off_bottom_metrics",
+]
 
 WINDOW_S = 20.0  # window of the stick-slip index [s]
 
 
-def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S) -> float:
-    """Mean over consecutive ``window``-second windows of ``(max − min)/(2 mean)`` of bit speed.
+# ------------------------------------------------------------------ scalars (also compiled into the env kernel)
+@njit(cache=True, inline="always")
+def range_ratio(lo: float, hi: float, mean: float) -> float:
+    """``(hi − lo)/(2 mean)``; ``inf`` when ``mean <= 0``."""
+    if mean > 0.0:
+        return (hi - lo) / (2.0 * mean)
+    return np.inf
 
-    0 for steady rotation, 1 for a bit that stops and reaches twice its mean speed; a trailing
-    partial window shorter than half a window is ignored (a series shorter than that is one window).
+
+@njit(cache=True, inline="always")
+def rate_of_penetration(drilled: float, duration: float) -> float:
+    """``drilled / duration`` [m/s for m and s]; ``nan`` when ``duration <= 0``."""
+    if duration > 0.0:
+        return drilled / duration
+    return np.nan
+
+
+@njit(cache=True, inline="always")
+def specific_energy(work: float, area: float, drilled: float) -> float:
+    """Mechanical specific energy ``work / (area · drilled)`` [Pa for J, m², m]; ``inf`` when
+    ``drilled <= 0``."""
+    if drilled > 0.0:
+        return work / (area * drilled)
+    return np.inf
+
+
+# ------------------------------------------------------------------ series
+def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S) -> float:
+    """Mean over consecutive ``window``-second windows of the :func:`range_ratio` of bit speed.
+
+    0 for steady rotation, 1 for a bit that stops and reaches twice its mean speed. Edge cases: see
+    the module docstring (``inf`` for a stalled window, ``nan`` when nothing is measured).
     """
     t = np.asarray(t, float)
     omega = np.asarray(omega, float)
     if t.size < 2:
-        return 0.0
+        return math.nan
     span = t[-1] - t[0]
     n_win = max(1, int(math.floor(span / window + 0.5)))
     edges = t[0] + window * np.arange(n_win + 1)
@@ -34,9 +102,29 @@ def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S)
         w = omega[(t >= a) & (t < b)]
         if w.size < 2:
             continue
-        mean = w.mean()
-        vals.append((w.max() - w.min()) / (2 * mean) if mean > 0 else np.inf)
-    return float(np.mean(vals)) if vals else 0.0
+        vals.append(range_ratio(float(w.min()), float(w.max()), float(w.mean())))
+    return float(np.mean(vals)) if vals else math.nan
+
+
+def fraction(x: Sequence[float] | np.ndarray) -> float:
+    """Mean of per-sample fractions (1/0 flags or fractions of intervals); ``nan`` when empty."""
+    a = np.asarray(x, float)
+    return float(a.mean()) if a.size else math.nan
+
+
+def interval_rop(rop: Sequence[float] | np.ndarray) -> float:
+    """ROP over equal control intervals from their ROPs: the mean; ``nan`` when empty."""
+    return fraction(rop)
+
+
+def interval_mse(mse: Sequence[float] | np.ndarray, rop: Sequence[float] | np.ndarray) -> float:
+    """MSE over equal control intervals from their MSE and ROP: the mean of the intervals that
+    drilled (finite MSE, ROP > 0) weighted by their depth; ``inf`` when none drilled."""
+    mse = np.asarray(mse, float)
+    rop = np.asarray(rop, float)
+    ok = np.isfinite(mse) & (rop > 0)
+    depth = rop[ok].sum()
+    return float((mse[ok] * rop[ok]).sum() / depth) if depth > 0 else math.inf
 
 
 def dominant_frequency(t: np.ndarray, x: np.ndarray) -> float:
@@ -71,15 +159,25 @@ def onset_time(t: np.ndarray, stuck: np.ndarray) -> float | None:
     return float(t[idx[0]]) if idx.size else None
 
 
+def off_bottom_metrics(off_bottom: Sequence[float] | np.ndarray) -> dict[str, Any]:
+    """``off_bottom_fraction`` (:func:`fraction` of the 1/0 samples or per-interval fractions; ``nan``
+    when empty) and ``liftoffs`` (0 → >0 transitions, a series that starts off bottom counting one)."""
+    ob = np.asarray(off_bottom, float)
+    if ob.size == 0:
+        return {"off_bottom_fraction": math.nan, "liftoffs": 0}
+    on = ob > 0
+    return {"off_bottom_fraction": fraction(ob), "liftoffs": int(on[0]) + int(np.count_nonzero(on[1:] & ~on[:-1]))}
+
+
 def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: float, t_from: float = 0.0,
-                   off_bottom=None) -> dict:
-    """Metrics of a sampled run from ``t_from`` on.
+                   off_bottom=None) -> dict[str, Any]:
+    """Metrics of a sampled run from ``t_from`` on (``{}`` with fewer than two samples there).
 
     Keys: ``stick_slip_index``, ``stuck_fraction``, ``rop_m_per_h`` (mean rate of penetration),
-    ``mse_mpa`` (mechanical specific energy: bit work per drilled volume), ``dominant_frequency_hz``
-    (of bit speed), ``omega_min``, ``omega_max``, ``omega_mean`` [rad/s], ``onset_s``,
-    ``backward_fraction`` (of the samples with bit speed < 0) and, when the 1/0 series
-    ``off_bottom`` is given, ``off_bottom_fraction`` and ``liftoffs`` (0 → 1 transitions).
+    ``mse_mpa`` (mechanical specific energy: bit work, trapezoidal over the samples, per drilled
+    volume), ``dominant_frequency_hz`` (of bit speed), ``omega_min``, ``omega_max``, ``omega_mean``
+    [rad/s], ``onset_s``, ``backward_fraction`` (of the samples with bit speed < 0) and, when the 1/0
+    series ``off_bottom`` is given, ``off_bottom_fraction`` and ``liftoffs``.
     """
     t = np.asarray(t)
     m = t >= t_from
@@ -93,23 +191,41 @@ def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: flo
     energy = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(tt)))
     return {
         "stick_slip_index": stick_slip_index(tt, om),
-        "stuck_fraction": float(np.mean(np.asarray(stuck)[m] > 0.5)),
-        "rop_m_per_h": float(drilled / dur * 3600.0) if dur > 0 else 0.0,
-        "mse_mpa": float(energy / (bit_area * drilled) / 1e6) if drilled > 0 else float("inf"),
+        "stuck_fraction": fraction(np.asarray(stuck)[m] > 0.5),
+        "rop_m_per_h": float(rate_of_penetration(float(drilled), float(dur)) * 3600.0),
+        "mse_mpa": float(specific_energy(energy, float(bit_area), float(drilled)) / 1e6),
         "dominant_frequency_hz": dominant_frequency(tt, om),
         "omega_min": float(om.min()),
         "omega_max": float(om.max()),
         "omega_mean": float(om.mean()),
         "onset_s": onset_time(t, stuck),
-        "backward_fraction": float(np.mean(om < 0.0)),
+        "backward_fraction": fraction(om < 0.0),
         **({} if off_bottom is None else off_bottom_metrics(np.asarray(off_bottom)[m])),
     }
 
 
-def off_bottom_metrics(off_bottom) -> dict:
-    """``off_bottom_fraction`` (share of the samples off bottom) and ``liftoffs`` (0 → 1 transitions,
-    a series that starts off bottom counting one) of a 1/0 off-bottom series."""
-    ob = np.asarray(off_bottom) > 0.5
-    if ob.size == 0:
-        return {"off_bottom_fraction": 0.0, "liftoffs": 0}
-    return {"off_bottom_fraction": float(ob.mean()), "liftoffs": int(ob[0]) + int(np.count_nonzero(ob[1:] & ~ob[:-1]))}
+def interval_series_metrics(t, omega, stuck, rop, mse, off_bottom, backward, t_from: float = 0.0) -> dict[str, Any]:
+    """Metrics from ``t_from`` on of per-control-interval series (the env's ``info``: interval-mid
+    times ``t``, mean bit speed ``omega`` [rad/s], stuck, off-bottom and backward fractions, ROP
+    [m/h], MSE [MPa]); ``{}`` with fewer than two intervals there. The keys of :func:`series_metrics`
+    with ``off_bottom``; ``onset_s`` is the first interval with any stick, over the whole series."""
+    t = np.asarray(t, float)
+    m = t >= t_from
+    if m.sum() < 2:
+        return {}
+    om = np.asarray(omega, float)[m]
+    stuck = np.asarray(stuck, float)
+    rop, mse = np.asarray(rop, float)[m], np.asarray(mse, float)[m]
+    return {
+        "stick_slip_index": stick_slip_index(t[m], om),
+        "stuck_fraction": fraction(stuck[m]),
+        "rop_m_per_h": interval_rop(rop),
+        "mse_mpa": interval_mse(mse, rop),
+        "dominant_frequency_hz": dominant_frequency(t[m], om),
+        "omega_min": float(om.min()),
+        "omega_max": float(om.max()),
+        "omega_mean": float(om.mean()),
+        "onset_s": onset_time(t, stuck > 0),
+        **off_bottom_metrics(np.asarray(off_bottom, float)[m]),
+        "backward_fraction": fraction(np.asarray(backward, float)[m]),
+    }
