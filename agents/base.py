@@ -31,7 +31,9 @@ import numpy as np
 
 from drill_env.envs import core as _core
 from drill_env.envs.config import EnvConfig, make_env_config
-from drill_env.fem import derived_constants, natural_frequencies
+from drill_env.envs.spec import observation_scales
+from drill_env.fem import natural_frequencies
+from drill_env.units import RPM
 
 __all__ = ["SURFACE", "DOWNHOLE", "OBS_SCALES", "Tuning", "Controller", "ObservationSetError"]
 
@@ -39,29 +41,8 @@ SURFACE = "surface"
 DOWNHOLE = "downhole"
 OBSERVATION_SETS = (SURFACE, DOWNHOLE)
 
-# physical value = observation × scale (units: rad/s, N m, N, m/s, m/rev)
-OBS_SCALES: dict[str, float] = {
-    "top_drive_speed": _core.SCALE_OMEGA,
-    "surface_torque": _core.SCALE_TORQUE,
-    "hook_load_wob": _core.SCALE_WOB,
-    "block_velocity": _core.SCALE_VELOCITY,
-    "rig_speed_setpoint": _core.SCALE_OMEGA,
-    "prev_action_speed": 1.0,
-    "prev_action_wob": 1.0,
-    "nominal_speed": _core.SCALE_OMEGA,
-    "nominal_wob": _core.SCALE_WOB,
-    "speed_deviation_avg": 1.0,
-    "bit_speed_min": _core.SCALE_OMEGA,
-    "bit_speed_mean": _core.SCALE_OMEGA,
-    "bit_speed_max": _core.SCALE_OMEGA,
-    "wob": _core.SCALE_WOB,
-    "tob": _core.SCALE_TORQUE,
-    "depth_of_cut": _core.SCALE_DOC,
-    "bit_velocity": _core.SCALE_VELOCITY,
-    "stuck_fraction": 1.0,
-}
-
-RPM = 2.0 * math.pi / 60.0  # rad/s per rev/min
+# physical value = observation × scale (units: rad/s, N m, N, m/s, m/rev), from the env's spec
+OBS_SCALES: dict[str, float] = observation_scales()
 
 
 class ObservationSetError(ValueError):
@@ -116,7 +97,13 @@ class Tuning:
         return len(self.obs_names)
 
     def index(self, name: str) -> int:
+        """Position of observation ``name`` in the env's observation."""
         return self.obs_names.index(name)
+
+    def entry(self, name: str) -> tuple[int, float]:
+        """``(position, scale)`` of observation ``name``: its physical value is ``obs[position] * scale``
+        (:mod:`drill_env.envs.spec`)."""
+        return self.obs_names.index(name), OBS_SCALES[name]
 
     # ---- construction -----------------------------------------------------------------------
     @classmethod
@@ -136,25 +123,23 @@ class Tuning:
     @classmethod
     def from_physics(cls, ph: "_core.Physics") -> "Tuning":
         ecfg, cfg = ph.ecfg, ph.cfg
-        d = derived_constants(cfg)
+        d = ph.constants  # drill_env.constants.DerivedConstants of the configuration
         fixed = cfg.replace(top={"mode": "imposed"})
         f_fixed = tuple(float(f) for f in natural_frequencies(fixed)["torsional_hz"][:4])
         if ecfg.rig == "top_drive":
             f_free = float(natural_frequencies(cfg)["torsional_hz"][0])
         else:
             f_free = f_fixed[0]
-        m = cfg.material
-        c_t = math.sqrt(m.G / m.rho)
         imposed = ecfg.rig == "imposed"
         kp, ki = ph.stiff_gains
         return cls(
-            zeta_p=float(ph.zeta_p),
+            zeta_p=float(d.zeta_p),
             f_modes=f_fixed,
             f1_free_top=f_free,
-            c_p=float(d["C_p"]),
-            i_b=float(d["I_b"]),
-            i_p=float(d["I_p"]),
-            wave_time=float(cfg.string.length / c_t),
+            c_p=float(d.C_p),
+            i_b=float(d.I_b),
+            i_p=float(d.I_p),
+            wave_time=float(d.wave_time),
             j_td=float(ecfg.top_drive_inertia),
             kp=math.inf if imposed else float(kp),
             ki=0.0 if imposed else float(ki),
@@ -162,8 +147,8 @@ class Tuning:
             drive=ecfg.drive,
             bit_radius=float(cfg.bit.radius),
             rock_zeta=float(cfg.rock.zeta),
-            w_fs=float(d["W_fs"]),
-            t_fs=float(d["T_fs"]),
+            w_fs=float(d.W_fs),
+            t_fs=float(d.T_fs),
             control_dt=float(ecfg.control_dt),
             rpm_band=float(ecfg.rpm_band * RPM),
             wob_band=float(ecfg.wob_band_kn * 1e3),
@@ -212,16 +197,14 @@ class Controller:
                 f"environment runs drive={t.drive!r} (a soft drive inside the top drive). Use drive='stiff', or the "
                 f"'constant' controller to evaluate the in-drive {t.drive!r} law"
             )
-        # decoding constants (plain floats: predict stays in Python scalars)
-        self._i_td = t.index("top_drive_speed")
-        self._i_t = t.index("surface_torque")
-        self._i_w = t.index("hook_load_wob")
-        self._i_sp = t.index("rig_speed_setpoint")
-        self._i_nom = t.index("nominal_speed")
-        self._i_wnom = t.index("nominal_wob")
-        self._s_om = OBS_SCALES["top_drive_speed"]
-        self._s_t = OBS_SCALES["surface_torque"]
-        self._s_w = OBS_SCALES["hook_load_wob"]
+        # decoding constants from the env's spec (plain ints and floats: predict stays in Python scalars);
+        # the physical value of entry ``name`` is ``o[i] * s`` with ``i, s = t.entry(name)``
+        self._i_td, self._s_td = t.entry("top_drive_speed")
+        self._i_t, self._s_t = t.entry("surface_torque")
+        self._i_w, self._s_w = t.entry("hook_load_wob")
+        self._i_sp, self._s_sp = t.entry("rig_speed_setpoint")
+        self._i_nom, self._s_nom = t.entry("nominal_speed")
+        self._i_wnom, self._s_wnom = t.entry("nominal_wob")
         self._incr = t.action_mode == "increment"
         self._inv_band_om = 1.0 / t.rpm_band
         self._inv_band_w = 1.0 / t.wob_band
@@ -276,9 +259,9 @@ class Controller:
     def speed_action(self, o: list, omega_sp: float) -> float:
         """Action 0 that asks for the rig-speed set-point ``omega_sp`` [rad/s]."""
         if self._incr:
-            a = (omega_sp - o[self._i_sp] * self._s_om) * self._inv_step_om
+            a = (omega_sp - o[self._i_sp] * self._s_sp) * self._inv_step_om
         else:
-            a = (omega_sp - o[self._i_nom] * self._s_om) * self._inv_band_om
+            a = (omega_sp - o[self._i_nom] * self._s_nom) * self._inv_band_om
         return -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
 
     def wob_action(self, o: list, wob: float) -> float:
@@ -286,7 +269,7 @@ class Controller:
         if self._incr:
             a = (wob - o[self._i_w] * self._s_w) * self._inv_step_w
         else:
-            a = (wob - o[self._i_wnom] * self._s_w) * self._inv_band_w
+            a = (wob - o[self._i_wnom] * self._s_wnom) * self._inv_band_w
         return -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
 
     def describe(self) -> dict[str, Any]:

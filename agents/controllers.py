@@ -30,6 +30,7 @@ import math
 from typing import Any
 
 from drill_env.envs.config import EnvConfig
+from drill_env.units import rad_to_rpm
 
 from .base import DOWNHOLE, SURFACE, Controller, ObservationSetError, Tuning, first_order_alpha
 
@@ -86,7 +87,7 @@ class _Law(Controller):
         band), and for a broadband law, whose fast part rides on the third mode, a set-point rate of
         ``2 Ω_nom ω_3`` (``rate_fit = 1`` makes it the rate limit).
         """
-        nom = o[self._i_nom] * self._s_om
+        nom = o[self._i_nom] * self._s_nom
         if nom <= 0:
             return 1.0
         sc = 1.0
@@ -105,14 +106,14 @@ class _Law(Controller):
         high-pass filters, so that the inherited stick-slip (the first observation falls anywhere in
         its cycle) does not start the filter with a large offset."""
         t = self.tuning
-        w = o[self._i_wnom] * self._s_w
+        w = o[self._i_wnom] * self._s_wnom
         return t.bit_radius / (2.0 * t.rock_zeta) * max(w - t.w_fs, 0.0) + t.t_fs
 
     def _hold_wob(self, o: list) -> float:
-        return 0.0 if not self._incr else self.wob_action(o, o[self._i_wnom] * self._s_w)
+        return 0.0 if not self._incr else self.wob_action(o, o[self._i_wnom] * self._s_wnom)
 
     def _hold_speed(self, o: list) -> float:
-        return 0.0 if not self._incr else self.speed_action(o, o[self._i_nom] * self._s_om)
+        return 0.0 if not self._incr else self.speed_action(o, o[self._i_nom] * self._s_nom)
 
 
 # ============================================================================================== constant
@@ -188,8 +189,8 @@ class ZTorque(_Law):
         x = ts - r.m
         y = x + self._lead_k * (x - r.x)
         r.x = x
-        nom = o[self._i_nom] * self._s_om
-        a1 = self.wob_action(o, o[self._i_wnom] * self._s_w + self._dw) if (self._dw or self._incr) else 0.0
+        nom = o[self._i_nom] * self._s_nom
+        a1 = self.wob_action(o, o[self._i_wnom] * self._s_wnom + self._dw) if (self._dw or self._incr) else 0.0
         return self.speed_action(o, nom - r.g * y), a1
 
 
@@ -269,7 +270,7 @@ class SoftTorque(_Law):
         r.y += self._al * ((ts - r.m) - r.y)
         z = r.y + self._lead_k * (r.y - r.yp)
         r.yp = r.y
-        nom = o[self._i_nom] * self._s_om
+        nom = o[self._i_nom] * self._s_nom
         return self.speed_action(o, nom - r.g * z), self._hold_wob(o)
 
 
@@ -320,22 +321,22 @@ class SoftSpeed(_Law):
                       "zeta_p": t.zeta_p, "j_td": t.j_td, "stiff_kp": t.kp, "stiff_ki": t.ki, "predict_intervals": self._lam}
 
     def _init_row(self, r, o):
-        r.w = r.w0 = o[self._i_td] * self._s_om
-        r.v = o[self._i_sp] * self._s_om  # virtual soft top drive (imposed rig)
+        r.w = r.w0 = o[self._i_td] * self._s_td
+        r.v = o[self._i_sp] * self._s_sp  # virtual soft top drive (imposed rig)
         r.int = self.torque_prior(o) / self._is  # its integral, in torque balance at the start
 
     def _act(self, r, o):
         t = self.tuning
-        nom = o[self._i_nom] * self._s_om
+        nom = o[self._i_nom] * self._s_nom
         if t.imposed:
             ts = o[self._i_t] * self._s_t
             r.int += self._dt * (nom - r.v)
             r.v += self._dt * (self._ks * (nom - r.v) + self._is * r.int - ts) / t.j_td
             new = r.v
         else:
-            w0 = o[self._i_td] * self._s_om
+            w0 = o[self._i_td] * self._s_td
             w = w0 + self._lam * (w0 - r.w0)
-            sp = o[self._i_sp] * self._s_om
+            sp = o[self._i_sp] * self._s_sp
             new = sp + self._c * (w - r.w) + self._dt * (self._is * (nom - w) - t.ki * (sp - w)) / t.kp
             r.w0 = w0
             r.w = w
@@ -373,21 +374,21 @@ class BitSpeedFeedback(_Law):
         t, op = tuning, self.opts
         self._kd = 2.0 * op["damping"] / t.w1
         self._al = first_order_alpha(t.control_dt, 1.0 / (op["f_lp_ratio"] * t.w1))
-        self._ib = t.index("bit_speed_mean")
+        self._ib, self._s_ib = t.entry("bit_speed_mean")
         self._inv_dt = 1.0 / t.control_dt
         self.gains = {"k_d_s": self._kd, "damping_ratio": op["damping"], "f1_hz": t.f1, "lp_hz": op["f_lp_ratio"] * t.f1,
                       "band_fit": op["band_fit"]}
 
     def _init_row(self, r, o):
-        r.y = o[self._ib] * self._s_om
+        r.y = o[self._ib] * self._s_ib
         r.yp = r.y
         r.k = self._kd * self.band_scale(o)
 
     def _act(self, r, o):
-        r.y += self._al * (o[self._ib] * self._s_om - r.y)
+        r.y += self._al * (o[self._ib] * self._s_ib - r.y)
         acc = (r.y - r.yp) * self._inv_dt
         r.yp = r.y
-        nom = o[self._i_nom] * self._s_om
+        nom = o[self._i_nom] * self._s_nom
         return self.speed_action(o, nom - r.k * acc), self._hold_wob(o)
 
 
@@ -421,20 +422,20 @@ class WobModulation(_Law):
         t, op = tuning, self.opts
         self._kw_match = 2.0 * t.rock_zeta * t.zeta_p / t.bit_radius
         self._al = first_order_alpha(t.control_dt, 1.0 / (op["f_lp_ratio"] * t.w1))
-        self._ib = t.index("bit_speed_mean")
+        self._ib, self._s_ib = t.entry("bit_speed_mean")
         self.gains = {"k_w_matched_N_per_rad_s": self._kw_match, "band_fit": op["band_fit"], "wob_band_N": t.wob_band,
                       "zeta_p": t.zeta_p, "bit_radius": t.bit_radius, "rock_zeta": t.rock_zeta}
 
     def _init_row(self, r, o):
-        r.y = o[self._ib] * self._s_om
-        nom = o[self._i_nom] * self._s_om
+        r.y = o[self._ib] * self._s_ib
+        nom = o[self._i_nom] * self._s_nom
         fit = self.opts["band_fit"]
         r.k = self._kw_match if (fit is None or nom <= 0) else min(self._kw_match, fit * self.tuning.wob_band / nom)
 
     def _act(self, r, o):
-        r.y += self._al * (o[self._ib] * self._s_om - r.y)
-        nom = o[self._i_nom] * self._s_om
-        return self._hold_speed(o), self.wob_action(o, o[self._i_wnom] * self._s_w + r.k * (r.y - nom))
+        r.y += self._al * (o[self._ib] * self._s_ib - r.y)
+        nom = o[self._i_nom] * self._s_nom
+        return self._hold_speed(o), self.wob_action(o, o[self._i_wnom] * self._s_wnom + r.k * (r.y - nom))
 
 
 # ============================================================================================== driller
@@ -471,8 +472,9 @@ class DrillersRule(_Law):
         self._est = t.w1 / (2.0 * t.c_p)
         self._down = t.downhole
         if t.downhole:
-            self._imin, self._imean, self._imax = t.index("bit_speed_min"), t.index("bit_speed_mean"), t.index("bit_speed_max")
-        self.gains = {"review_period_s": self._n * t.control_dt, "threshold": op["high"], "rpm_step_rpm": self._dom * 60 / (2 * math.pi),
+            (self._imin, self._s_imin), (self._imean, self._s_imean), (self._imax, self._s_imax) = (
+                t.entry("bit_speed_min"), t.entry("bit_speed_mean"), t.entry("bit_speed_max"))
+        self.gains = {"review_period_s": self._n * t.control_dt, "threshold": op["high"], "rpm_step_rpm": rad_to_rpm(self._dom),
                       "wob_step_kn": self._dw / 1e3, "torque_to_speed_rad_s_per_Nm": self._est, "c_p": t.c_p, "f1_hz": t.f1}
 
     def _init_row(self, r, o):
@@ -484,10 +486,10 @@ class DrillersRule(_Law):
     def _act(self, r, o):
         t = self.tuning
         if self._down:
-            lo, hi, mean = o[self._imin] * self._s_om, o[self._imax] * self._s_om, o[self._imean] * self._s_om
+            lo, hi, mean = o[self._imin] * self._s_imin, o[self._imax] * self._s_imax, o[self._imean] * self._s_imean
         else:
             lo = hi = o[self._i_t] * self._s_t
-            mean = o[self._i_td] * self._s_om
+            mean = o[self._i_td] * self._s_td
         if lo < r.lo:
             r.lo = lo
         if hi > r.hi:
@@ -507,8 +509,8 @@ class DrillersRule(_Law):
                 r.off_w = max(r.off_w - self._dw, -t.wob_band)
             r.k = 0
             r.lo, r.hi, r.sum = math.inf, -math.inf, 0.0
-        return (self.speed_action(o, o[self._i_nom] * self._s_om + r.off_om),
-                self.wob_action(o, o[self._i_wnom] * self._s_w + r.off_w))
+        return (self.speed_action(o, o[self._i_nom] * self._s_nom + r.off_om),
+                self.wob_action(o, o[self._i_wnom] * self._s_wnom + r.off_w))
 
 
 # ============================================================================================== registry

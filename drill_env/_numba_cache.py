@@ -18,8 +18,9 @@ from pathlib import Path
 __all__ = ["KERNEL_SOURCES", "kernel_source_hash", "configure"]
 
 _HERE = Path(__file__).resolve().parent
-#: the modules whose numba functions are compiled into each other
-KERNEL_SOURCES = ("bit_rock.py", "integrator.py", "envs/kernel.py")
+#: the modules whose numba functions are compiled into each other, and those whose module-level
+#: constants the kernels freeze at compile time (units: RPM; the env spec: layout and names)
+KERNEL_SOURCES = ("bit_rock.py", "integrator.py", "envs/kernel.py", "metrics.py", "units.py", "envs/spec.py")
 
 
 def kernel_source_hash() -> str:

@@ -27,6 +27,7 @@ from .envs import kernel as K
 from .envs.config import make_env_config
 from .envs.core import Physics
 from .envs.drill_string import bad_action_message
+from .envs.spec import INFO_ALIASES
 
 __all__ = ["DrillStringVectorEnv"]
 
@@ -138,8 +139,10 @@ class DrillStringVectorEnv(VectorEnv):
         infos: dict[str, Any] = {k: tm[:, j].copy() for j, k in enumerate(_TERM_KEYS)}
         for j, k in enumerate(K.METRICS):
             infos[k] = self._metrics[:, j].copy()
-        infos["bounced"] = self._metrics[:, 7] > 0.0
-        infos["backward_rotation"] = self._metrics[:, 8] > 0.0
+        infos["bounced"] = self._metrics[:, K.M_BOUNCED] > 0.0
+        infos["backward_rotation"] = self._metrics[:, K.M_BACKWARD] > 0.0
+        for alias, name in INFO_ALIASES.items():
+            infos[alias] = infos[name].copy()
         obs = self._obs.copy()
         done = terminated | truncated
         if done.any():

@@ -13,26 +13,23 @@ from gymnasium import spaces
 from .. import integrator as ig
 from ..config import ConfigError, DrillConfig, default_config, load_config
 from ..system import DrillSystem
+from ..units import RPM
 from . import kernel as K
+from . import spec
 from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value
+from .spec import OBS_ADDED, OBS_HIGH, observation_names
+
+__all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "RESET_OPTION_KEYS", "strict_bool"]
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
-# observation entries added after the first release (drill-env 0.1), by version: a policy trained
-# on an older layout is fed the entries it knows (agents.sb3_policy)
-OBS_ADDED = {"0.2": ("off_bottom_fraction",)}
-
-
-def observation_names(downhole: bool = True) -> list[str]:
-    """Names of the observation entries, in order (``downhole=False``: the surface entries only)."""
-    return list(K.SURFACE_NAMES) + (list(K.DOWN_NAMES) if downhole else [])
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
 
-OBS_HIGH = 10.0
-SCALE_OMEGA = 10.0  # rad/s (95.5 rpm)
-SCALE_TORQUE = 1000.0  # N m
-SCALE_WOB = 10e3  # N
-SCALE_VELOCITY = 0.01  # m/s (36 m/h)
-SCALE_DOC = 1e-3  # m per revolution
+# observation scales (drill_env.envs.spec.SCALES)
+SCALE_OMEGA = spec.SCALES["speed"]  # rad/s (95.5 rpm)
+SCALE_TORQUE = spec.SCALES["torque"]  # N m
+SCALE_WOB = spec.SCALES["force"]  # N
+SCALE_VELOCITY = spec.SCALES["velocity"]  # m/s (36 m/h)
+SCALE_DOC = spec.SCALES["depth_of_cut"]  # m per revolution
 
 
 class Physics:
@@ -72,8 +69,8 @@ class Physics:
         if abs(nd * ecfg.control_dt - ecfg.telemetry_delay) > 1e-9 * max(ecfg.control_dt, 1e-12):
             raise ConfigError(f"telemetry_delay = {ecfg.telemetry_delay!r} s must be a whole multiple of control_dt = {ecfg.control_dt:g} s")
         self.delay = nd
-        law = t.law
-        self.W_fs = law.W_fs
+        self.constants = c = t.constants  # the configuration's DerivedConstants (drill_env.constants)
+        self.W_fs = c.W_fs
         self.weight = float(t.model.axial.force.sum())
         w_min = self.W_fs + 500.0
         w_max = 0.9 * self.weight
@@ -97,7 +94,7 @@ class Physics:
                     f"wob_kn_range = {ecfg.wob_kn_range!r} kN must lie inside ({wl['lo']:.4g}, {wl['hi']:.4g}) kN "
                     f"(above the wear-flat threshold W_fs, below 90% of the string weight)"
                 ) from None
-        self.zeta_p = float(cfg.string.sections[0].polar_moment * math.sqrt(cfg.material.G * cfg.material.rho))
+        self.zeta_p = float(c.zeta_p)
         J = ecfg.top_drive_inertia
         self.stiff_gains = (t.kp, t.ki)
         d = ecfg.drive
@@ -114,7 +111,7 @@ class Physics:
         else:  # z_torque
             g = ecfg.z_torque_gain if ecfg.z_torque_gain is not None else 1.0 / self.zeta_p
             self.drive_gains = (t.kp, t.ki, g, ecfg.z_torque_tau)
-        rpm = K.RPM
+        rpm = RPM
         ep = np.zeros(K.E_SIZE)
         ep[K.E_NSTEPS] = n
         ep[K.E_MODE] = 1.0 if ecfg.action_mode == "increment" else 0.0
@@ -131,26 +128,16 @@ class Physics:
         ep[K.E_EMA] = min(1.0, ecfg.control_dt / ecfg.speed_ema_tau)
         ep[K.E_DOWNHOLE] = 1.0 if ecfg.downhole else 0.0
         ep[K.E_DELAY] = nd
-        ep[K.E_W_ROP] = ecfg.w_rop
-        ep[K.E_W_FLUCT] = ecfg.w_fluctuation
-        ep[K.E_W_STUCK] = ecfg.w_stuck
-        ep[K.E_W_DEV] = ecfg.w_speed_deviation
-        ep[K.E_W_ACT] = ecfg.w_action
-        ep[K.E_BOUNCE] = ecfg.bounce_penalty
-        ep[K.E_W_OFF] = ecfg.w_off_bottom
-        ep[K.E_W_BACK] = ecfg.w_backward
-        ep[K.E_S_OM] = SCALE_OMEGA
-        ep[K.E_S_T] = SCALE_TORQUE
-        ep[K.E_S_W] = SCALE_WOB
-        ep[K.E_S_V] = SCALE_VELOCITY
-        ep[K.E_S_D] = SCALE_DOC
+        for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):
+            ep[slot] = getattr(ecfg, term.weight)
+        for quantity, slot in K.E_SCALES.items():
+            ep[slot] = spec.SCALES[quantity]
         ep[K.E_HIGH] = OBS_HIGH
         ep[K.E_BIT_AREA] = math.pi * cfg.bit.radius**2
         self.ep = ep
-        self.n_obs = K.N_SURFACE + (K.N_DOWN if ecfg.downhole else 0)
+        self.n_obs = len(observation_names(ecfg.downhole))
         self.dbuf_rows = nd + 1
-        measured = list(K.MEASURED_SURFACE) + (list(range(K.N_SURFACE, K.N_SURFACE + K.N_DOWN)) if ecfg.downhole else [])
-        self.measured = np.array(measured, dtype=np.intp)
+        self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
 
     def check_rock(self, epsilon_mpa: float) -> None:
         """Raise :class:`ConfigError` if a rock of intrinsic specific energy ``epsilon_mpa`` is too
@@ -188,7 +175,7 @@ class Physics:
 
     # ------------------------------------------------------------------ spaces
     def observation_space(self) -> spaces.Box:
-        return spaces.Box(-OBS_HIGH, OBS_HIGH, (self.n_obs,), np.float32)
+        return spaces.Box(-OBS_HIGH, OBS_HIGH, (self.n_obs,), np.float32)  # every spec row's clip is OBS_HIGH
 
     @staticmethod
     def action_space() -> spaces.Box:
@@ -238,7 +225,7 @@ class Physics:
                 s.law_arr = s._law_view
             if self.drive_gains is not None:
                 s.set_drive(stiff[0], stiff[1], 0.0, 1.0)
-            omega = draw["rpm"] * K.RPM
+            omega = draw["rpm"] * RPM
             wob = draw["wob_kn"] * 1e3
             st = s.reset_steady(wob, omega, draw["perturbation"])
             hook = st.hook_load

@@ -13,6 +13,7 @@ from . import kernel as K
 from .config import make_env_config
 from .core import Physics
 from .render import Renderer
+from .spec import INFO_ALIASES, fill_docstring
 
 __all__ = ["DrillStringEnv", "bad_action_message"]
 
@@ -86,46 +87,20 @@ class DrillStringEnv(gym.Env):
     index).
 
     ## Observation space
-    ``Box(-10, 10, (19,), float32)`` (10 entries with ``downhole=False``); every entry is clipped to
-    ±10. Interval statistics are over the physics steps of the last control interval.
+    ``Box(-10, 10, ({n_obs},), float32)`` ({n_surface} entries with ``downhole=False``); every entry is clipped to
+    ±10. Interval statistics are over the physics steps of the last control interval. The table is
+    :mod:`drill_env.envs.spec`, the one definition of the entries (``env.obs_names`` lists the names).
 
-    | Num | Observation | Unit | Scale (obs = value / scale) |
-    |-----|-------------|------|-------|
-    | 0 | top-drive speed, interval mean | rad/s | 10 |
-    | 1 | surface torque (pipe torque at the top = motor torque − J_td × acceleration), mean | N m | 1000 |
-    | 2 | hook load, as surface weight-on-bit = string weight − hook load | N | 10 000 |
-    | 3 | block (top-node) axial velocity, end of interval | m/s | 0.01 |
-    | 4 | applied rig speed set-point | rad/s | 10 |
-    | 5 | previous action 0 (clipped) | – | 1 |
-    | 6 | previous action 1 (clipped) | – | 1 |
-    | 7 | nominal rig speed of the scenario | rad/s | 10 |
-    | 8 | nominal surface weight-on-bit of the scenario | N | 10 000 |
-    | 9 | (10 s average of the speed set-point − nominal) / ``rpm_band`` | – | 1 |
-    | 10 | bit speed, interval minimum (downhole) | rad/s | 10 |
-    | 11 | bit speed, interval mean (downhole) | rad/s | 10 |
-    | 12 | bit speed, interval maximum (downhole) | rad/s | 10 |
-    | 13 | weight on bit, mean (downhole) | N | 10 000 |
-    | 14 | torque on bit, mean (downhole) | N m | 1000 |
-    | 15 | depth of cut, mean (downhole) | m/rev | 0.001 |
-    | 16 | bit axial velocity, mean (downhole) | m/s | 0.01 |
-    | 17 | fraction of the interval in torsional stick (downhole) | – | 1 |
-    | 18 | fraction of the interval off bottom, bit bouncing (downhole) | – | 1 |
+    {observation_table}
 
-    Entries 10–18 are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
+    Entries {downhole_entries} are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
     multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``obs_noise = σ`` Gaussian
-    noise of standard deviation σ (observation units) is added to the measured entries 0–3 and 10–18.
+    noise of standard deviation σ (observation units) is added to the measured entries {measured_entries}.
 
     ## Rewards
-    Per interval, ``reward = Σ reward_*`` (each term is in ``info``)::
+    Per interval, ``reward = Σ reward_*`` (each term is in ``info``):
 
-        reward_rop             =  w_rop · ROP / ROP_nom              (ROP_nom: steady ROP at the nominal set-points)
-        reward_fluctuation     = −w_fluctuation · mean((Ω_bit − Ω_nom)² / Ω_nom²)
-        reward_stuck           = −w_stuck · (fraction of the interval in torsional stick)
-        reward_speed_deviation = −w_speed_deviation · ((avg_10s(Ω_sp) − Ω_nom) / rpm_band)²
-        reward_action          = −w_action · ((Δa_0/2)² + (Δa_1/2)²)
-        reward_off_bottom      = −w_off_bottom · (fraction of the interval off bottom: bit bouncing)
-        reward_backward        = −w_backward · (fraction of the interval turning backwards)
-        reward_bounce          = −bounce_penalty at the lift-off that ends the episode (terminate_on_bounce=True only)
+    {reward_table}
 
     Defaults: ``w_rop = w_fluctuation = w_stuck = w_speed_deviation = 1``, ``w_action = 0.1``,
     ``w_off_bottom = w_backward = 2`` (a bit off bottom neither cuts nor is steered, and its landings
@@ -133,11 +108,10 @@ class DrillStringEnv(gym.Env):
     = 100``. Steady drilling at the nominal set-points earns +1 per interval; developed stick-slip
     costs about 0.3–0.5 in fluctuation and a few per cent in stuck time. The reward is computed with
     its terms in one place (the numba kernel), so single and batched envs give the same bits.
-    ``info`` also holds the interval's metrics: ``stick_slip_index`` ((max − min)/(2 mean) of bit
-    speed over the interval), ``stuck_fraction``, ``off_bottom_fraction``, ``backward_fraction``,
-    ``rop_m_per_h``, ``mse_mpa`` (mechanical specific energy), ``bit_rpm_mean``,
-    ``rig_rpm_setpoint``, ``surface_wob_kn``, ``bounced`` (the bit was off bottom in the interval),
-    ``backward_rotation`` (it turned backwards in the interval).
+    ``info`` also holds the interval's metrics (the episode-level metrics of :mod:`drill_env.metrics`,
+    such as the 20 s windowed stick-slip index, are computed from them by ``agents.evaluate``):
+
+    {info_table}
 
     ## Starting state
     A scenario is drawn from ``np_random``: nominal speed U(40, 70) rev/min, nominal surface
@@ -197,9 +171,14 @@ class DrillStringEnv(gym.Env):
       (``terminate_on_bounce``); reward terms ``reward_off_bottom`` and ``reward_backward``;
       observation entry 18 (time off bottom); info ``off_bottom_fraction``, ``backward_fraction``.
       Policies trained on drill-env 0.1 keep their 18-entry observation (``agents.sb3_policy``).
+      The per-interval index is ``info["interval_stick_slip_index"]`` (``inf`` for an interval whose
+      mean bit speed is ≤ 0, as the 20 s windowed index of :mod:`drill_env.metrics`; 1 before);
+      ``info["stick_slip_index"]`` holds the same value.
     * v0 (drill-env 0.1): initial version; episodes ended at the first bit bounce, and a stuck bit
       was held whatever the torque (backward rotation only flagged).
     """
+
+    __doc__ = fill_docstring(__doc__)  # the tables of drill_env.envs.spec
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
 
@@ -265,8 +244,10 @@ class DrillStringEnv(gym.Env):
         m = self._metrics.tolist()
         info = dict(zip(_TERM_KEYS, t))
         info.update(zip(K.METRICS, m))
-        info["bounced"] = m[7] > 0.0
-        info["backward_rotation"] = m[8] > 0.0
+        info["bounced"] = m[K.M_BOUNCED] > 0.0
+        info["backward_rotation"] = m[K.M_BACKWARD] > 0.0
+        for alias, name in INFO_ALIASES.items():
+            info[alias] = info[name]
         if self._renderer is not None:
             self._renderer.record(s, self._es)
             if self.render_mode == "human":

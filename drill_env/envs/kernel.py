@@ -14,6 +14,9 @@ import numpy as np
 from numba import njit, prange
 
 from .. import integrator as ig
+from .. import metrics as M
+from ..units import RPM
+from . import spec
 
 # ---- env parameters (shared by all systems of one env) -----------------------------------
 E_NSTEPS = 0  # physics steps per control interval
@@ -63,45 +66,35 @@ X_DPTR = 10  # telemetry ring-buffer pointer
 X_STEPS = 11  # control intervals since reset
 X_SIZE = 12
 
-# ---- reward terms and metrics ---------------------------------------------------------------
-TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
+# ---- reward terms, metrics and observations: names and order from the spec (drill_env.envs.spec) ------
+TERMS = spec.TERM_NAMES
 N_TERMS = len(TERMS)
 R_TOTAL = N_TERMS  # the terms array has one more slot: the reward, their sum (computed here only)
-METRICS = (
-    "stick_slip_index",  # (max - min) / (2 mean) of bit speed over the interval (1 when the mean is 0)
-    "stuck_fraction",
-    "rop_m_per_h",
-    "mse_mpa",  # bit work / drilled volume over the interval (inf when nothing was drilled)
-    "bit_rpm_mean",
-    "rig_rpm_setpoint",
-    "surface_wob_kn",
-    "bounced",  # 1 when the bit was off bottom during the interval
-    "backward_rotation",  # 1 when the bit turned backwards during the interval
-    "off_bottom_fraction",
-    "backward_fraction",
-)
+METRICS = spec.METRIC_NAMES
 N_METRICS = len(METRICS)
+SURFACE_NAMES = spec.SURFACE_NAMES
+DOWN_NAMES = spec.DOWN_NAMES
+N_SURFACE = len(SURFACE_NAMES)
+N_DOWN = len(DOWN_NAMES)
+# measured surface entries (noise applies; every downhole entry is measured)
+MEASURED_SURFACE = tuple(i for i in spec.measured_indices(False))
+#: the env parameter slot of each reward term's weight, in the order of TERMS
+E_TERM_WEIGHTS = (E_W_ROP, E_W_FLUCT, E_W_STUCK, E_W_DEV, E_W_ACT, E_W_OFF, E_W_BACK, E_BOUNCE)
+#: the env parameter slot of each observation scale (spec.SCALES quantity)
+E_SCALES = {"speed": E_S_OM, "torque": E_S_T, "force": E_S_W, "velocity": E_S_V, "depth_of_cut": E_S_D}
 
-N_SURFACE = 10
-N_DOWN = 9
-SURFACE_NAMES = (
-    "top_drive_speed",
-    "surface_torque",
-    "hook_load_wob",
-    "block_velocity",
-    "rig_speed_setpoint",
-    "prev_action_speed",
-    "prev_action_wob",
-    "nominal_speed",
-    "nominal_wob",
-    "speed_deviation_avg",
-)
-DOWN_NAMES = ("bit_speed_min", "bit_speed_mean", "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction",
-              "off_bottom_fraction")
-# measured entries (noise applies): surface 0-3, every downhole entry
-MEASURED_SURFACE = (0, 1, 2, 3)
-
-RPM = 2.0 * math.pi / 60.0
+# the order in which _observe_one and _env_step_one write them (a new entry needs its line there)
+_WRITTEN_OBS = ("top_drive_speed", "surface_torque", "hook_load_wob", "block_velocity", "rig_speed_setpoint", "prev_action_speed",
+                "prev_action_wob", "nominal_speed", "nominal_wob", "speed_deviation_avg", "bit_speed_min", "bit_speed_mean",
+                "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction", "off_bottom_fraction")
+_WRITTEN_TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
+_WRITTEN_METRICS = ("interval_stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bit_rpm_mean", "rig_rpm_setpoint",
+                    "surface_wob_kn", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction")
+if SURFACE_NAMES + DOWN_NAMES != _WRITTEN_OBS or TERMS != _WRITTEN_TERMS or METRICS != _WRITTEN_METRICS:
+    raise ImportError("drill_env.envs.spec and the env kernel disagree on the order of the observations, reward terms or "
+                      "metrics: update kernel._observe_one / _env_step_one with the spec")
+M_BOUNCED = METRICS.index("bounced")
+M_BACKWARD = METRICS.index("backward_rotation")
 
 
 @njit(cache=True, inline="always")
@@ -240,13 +233,12 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf,
         inv = 1.0 / steps
         drilled = acc[ig.A_DEPTH1] - acc[ig.A_DEPTH0]
         span = steps * p[ig.P_DT]
-        rop = drilled / span
+        rop = M.rate_of_penetration(drilled, span)
         fl = (acc[ig.A_OMEGA_SQ] - 2.0 * nom * acc[ig.A_OMEGA_SUM]) * inv / (nom * nom) + 1.0
         stuck = acc[ig.A_STUCK] * inv
         om_mean = acc[ig.A_OMEGA_SUM] * inv
-        om_rng = acc[ig.A_OMEGA_MAX] - acc[ig.A_OMEGA_MIN]
-        ssi = om_rng / (2.0 * om_mean) if om_mean > 0.0 else 1.0
-        mse = acc[ig.A_BIT_ENERGY] / (ep[E_BIT_AREA] * drilled) / 1e6 if drilled > 0.0 else np.inf
+        ssi = M.range_ratio(acc[ig.A_OMEGA_MIN], acc[ig.A_OMEGA_MAX], om_mean)
+        mse = M.specific_energy(acc[ig.A_BIT_ENERGY], ep[E_BIT_AREA], drilled) / 1e6
         off = acc[ig.A_OFF_BOTTOM] * inv
         back = acc[ig.A_BACKWARD] * inv
     else:

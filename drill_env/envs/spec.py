@@ -1,0 +1,265 @@
+"""The one specification of the environment's observations, reward terms and ``info`` metrics.
+
+Every table-like fact about them lives here, one row per entry; the rest derives from it: the
+observation space size and names (:func:`observation_names`), the scales the numba kernel divides by
+(:data:`SCALES`), the entries that get observation noise (:func:`measured_indices`), the order of the
+kernel's reward terms and metrics (:data:`TERM_NAMES`, :data:`METRIC_NAMES`), the controllers'
+decoding of observations (:func:`observation_scales`), the layouts of earlier releases
+(:data:`OBS_ADDED`) and the tables of the ``DrillStringEnv`` docstring (:func:`fill_docstring`).
+
+The numba kernel (:mod:`drill_env.envs.kernel`) writes the entries in the order of these tables
+(it checks that order when it is imported). To add an observation: a row here, its value in
+``kernel._observe_one``; the docstring table follows.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Iterable
+
+__all__ = [
+    "OBS_HIGH",
+    "SCALES",
+    "Observation",
+    "RewardTerm",
+    "InfoMetric",
+    "OBSERVATIONS",
+    "TERMS",
+    "METRICS",
+    "INFO_ALIASES",
+    "TERM_NAMES",
+    "METRIC_NAMES",
+    "SURFACE_NAMES",
+    "DOWN_NAMES",
+    "OBS_ADDED",
+    "observation_names",
+    "observation_scales",
+    "measured_indices",
+    "observation_table",
+    "reward_table",
+    "info_table",
+    "fill_docstring",
+]
+
+OBS_HIGH = 10.0  # every entry is clipped to ±OBS_HIGH (the observation space's bounds)
+
+#: observation scales by quantity (observation = value / scale)
+SCALES: dict[str, float] = {
+    "speed": 10.0,  # rad/s (95.5 rpm)
+    "torque": 1000.0,  # N m
+    "force": 10e3,  # N
+    "velocity": 0.01,  # m/s (36 m/h)
+    "depth_of_cut": 1e-3,  # m per revolution
+    "none": 1.0,  # dimensionless entries
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Observation:
+    """One observation entry."""
+
+    name: str  # key of ``obs_names``
+    description: str
+    unit: str
+    quantity: str  # key of SCALES
+    downhole: bool  # False: surface set (always present); True: present with downhole=True, delayed by the telemetry
+    measured: bool  # a measured signal: ``obs_noise`` applies
+    added: str = "0.1"  # drill-env version that added it
+    clip: float = OBS_HIGH
+
+    @property
+    def scale(self) -> float:
+        return SCALES[self.quantity]
+
+    @property
+    def where(self) -> str:
+        return "downhole" if self.downhole else "surface"
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardTerm:
+    """One reward term: ``info["reward_<name>"]``, weighted by the EnvConfig option ``weight``."""
+
+    name: str
+    weight: str
+    formula: str
+
+    @property
+    def key(self) -> str:
+        return f"reward_{self.name}"
+
+
+@dataclasses.dataclass(frozen=True)
+class InfoMetric:
+    """One per-interval metric of ``info`` (computed in the kernel; ``bool`` ones are flags)."""
+
+    name: str
+    unit: str
+    description: str
+    kind: str = "float"
+
+
+_S, _D = False, True
+OBSERVATIONS: tuple[Observation, ...] = (
+    Observation("top_drive_speed", "top-drive speed, interval mean", "rad/s", "speed", _S, True),
+    Observation("surface_torque", "surface torque (pipe torque at the top = motor torque − J_td × acceleration), mean", "N m", "torque", _S, True),
+    Observation("hook_load_wob", "hook load, as surface weight-on-bit = string weight − hook load", "N", "force", _S, True),
+    Observation("block_velocity", "block (top-node) axial velocity, end of interval", "m/s", "velocity", _S, True),
+    Observation("rig_speed_setpoint", "applied rig speed set-point", "rad/s", "speed", _S, False),
+    Observation("prev_action_speed", "previous action 0 (clipped)", "–", "none", _S, False),
+    Observation("prev_action_wob", "previous action 1 (clipped)", "–", "none", _S, False),
+    Observation("nominal_speed", "nominal rig speed of the scenario", "rad/s", "speed", _S, False),
+    Observation("nominal_wob", "nominal surface weight-on-bit of the scenario", "N", "force", _S, False),
+    Observation("speed_deviation_avg", "(10 s average of the speed set-point − nominal) / ``rpm_band``", "–", "none", _S, False),
+    Observation("bit_speed_min", "bit speed, interval minimum", "rad/s", "speed", _D, True),
+    Observation("bit_speed_mean", "bit speed, interval mean", "rad/s", "speed", _D, True),
+    Observation("bit_speed_max", "bit speed, interval maximum", "rad/s", "speed", _D, True),
+    Observation("wob", "weight on bit, mean", "N", "force", _D, True),
+    Observation("tob", "torque on bit, mean", "N m", "torque", _D, True),
+    Observation("depth_of_cut", "depth of cut, mean", "m/rev", "depth_of_cut", _D, True),
+    Observation("bit_velocity", "bit axial velocity, mean", "m/s", "velocity", _D, True),
+    Observation("stuck_fraction", "fraction of the interval in torsional stick", "–", "none", _D, True),
+    Observation("off_bottom_fraction", "fraction of the interval off bottom, bit bouncing", "–", "none", _D, True, added="0.2"),
+)
+
+TERMS: tuple[RewardTerm, ...] = (
+    RewardTerm("rop", "w_rop", "w_rop · ROP / ROP_nom (ROP_nom: steady ROP at the nominal set-points)"),
+    RewardTerm("fluctuation", "w_fluctuation", "−w_fluctuation · mean((Ω_bit − Ω_nom)² / Ω_nom²)"),
+    RewardTerm("stuck", "w_stuck", "−w_stuck · (fraction of the interval in torsional stick)"),
+    RewardTerm("speed_deviation", "w_speed_deviation", "−w_speed_deviation · ((avg_10s(Ω_sp) − Ω_nom) / rpm_band)²"),
+    RewardTerm("action", "w_action", "−w_action · ((Δa_0/2)² + (Δa_1/2)²)"),
+    RewardTerm("off_bottom", "w_off_bottom", "−w_off_bottom · (fraction of the interval off bottom: bit bouncing)"),
+    RewardTerm("backward", "w_backward", "−w_backward · (fraction of the interval turning backwards)"),
+    RewardTerm("bounce", "bounce_penalty", "−bounce_penalty at the lift-off that ends the episode (terminate_on_bounce=True only)"),
+)
+
+METRICS: tuple[InfoMetric, ...] = (
+    InfoMetric("interval_stick_slip_index", "–", "(max − min)/(2 mean) of bit speed over the interval (``drill_env.metrics.range_ratio``: "
+               "inf when the mean is ≤ 0); not the 20 s windowed stick-slip index of ``drill_env.metrics``"),
+    InfoMetric("stuck_fraction", "–", "fraction of the interval in torsional stick"),
+    InfoMetric("rop_m_per_h", "m/h", "rate of penetration, drilled depth / interval length"),
+    InfoMetric("mse_mpa", "MPa", "mechanical specific energy, bit work / drilled volume (inf when nothing was drilled)"),
+    InfoMetric("bit_rpm_mean", "rev/min", "bit speed, interval mean"),
+    InfoMetric("rig_rpm_setpoint", "rev/min", "applied rig speed set-point at the end of the interval"),
+    InfoMetric("surface_wob_kn", "kN", "applied surface weight-on-bit at the end of the interval"),
+    InfoMetric("bounced", "–", "the bit was off bottom during the interval", "bool"),
+    InfoMetric("backward_rotation", "–", "the bit turned backwards during the interval", "bool"),
+    InfoMetric("off_bottom_fraction", "–", "fraction of the interval off bottom (bit bouncing)"),
+    InfoMetric("backward_fraction", "–", "fraction of the interval turning backwards"),
+)
+
+#: extra ``info`` keys holding the value of another metric (kept for code written against drill-env 0.2)
+INFO_ALIASES: dict[str, str] = {"stick_slip_index": "interval_stick_slip_index"}
+
+TERM_NAMES: tuple[str, ...] = tuple(t.name for t in TERMS)
+METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
+SURFACE_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if not o.downhole)
+DOWN_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if o.downhole)
+
+# the kernel clips every entry to the one bound OBS_HIGH (ep[E_HIGH]); the observation space is ±OBS_HIGH
+assert all(o.clip == OBS_HIGH for o in OBSERVATIONS)
+# the surface entries come first, then the downhole ones (the layout the kernel writes)
+assert [o.downhole for o in OBSERVATIONS] == sorted(o.downhole for o in OBSERVATIONS)
+
+#: observation entries added after the first release (drill-env 0.1), by version: a policy trained
+#: on an older layout is fed the entries it knows (agents.sb3_policy)
+OBS_ADDED: dict[str, tuple[str, ...]] = {}
+for _o in OBSERVATIONS:
+    if _o.added != "0.1":
+        OBS_ADDED[_o.added] = OBS_ADDED.get(_o.added, ()) + (_o.name,)
+
+_BY_NAME = {o.name: o for o in OBSERVATIONS}
+
+
+def observation_names(downhole: bool = True) -> list[str]:
+    """Names of the observation entries, in order (``downhole=False``: the surface entries only)."""
+    return [o.name for o in OBSERVATIONS if downhole or not o.downhole]
+
+
+def observation(name: str) -> Observation:
+    """The row of observation ``name``."""
+    try:
+        return _BY_NAME[name]
+    except KeyError:
+        raise KeyError(f"no observation {name!r} (valid: {', '.join(_BY_NAME)})") from None
+
+
+def observation_scales() -> dict[str, float]:
+    """``{name: scale}``: physical value = observation × scale."""
+    return {o.name: o.scale for o in OBSERVATIONS}
+
+
+def measured_indices(downhole: bool = True) -> list[int]:
+    """Indices of the measured entries (those ``obs_noise`` applies to)."""
+    return [i for i, o in enumerate(o for o in OBSERVATIONS if downhole or not o.downhole) if o.measured]
+
+
+# ---------------------------------------------------------------------------------------- docs
+def _num(x: float) -> str:
+    return f"{x:,g}".replace(",", " ")
+
+
+def _ranges(idx: Iterable[int]) -> str:
+    """``[0, 1, 2, 3, 10, 11]`` -> ``"0–3 and 10–11"``."""
+    out: list[list[int]] = []
+    for i in idx:
+        if out and out[-1][1] == i - 1:
+            out[-1][1] = i
+        else:
+            out.append([i, i])
+    parts = [f"{a}" if a == b else f"{a}–{b}" for a, b in out]
+    return ", ".join(parts[:-1]) + (" and " if len(parts) > 1 else "") + parts[-1] if parts else "none"
+
+
+def observation_row(i: int, o: Observation) -> str:
+    noise = "yes" if o.measured else "no"
+    return f"| {i} | ``{o.name}`` | {o.description} | {o.unit} | {_num(o.scale)} | {o.where} | {noise} |"
+
+
+def observation_table() -> str:
+    head = ["| Num | Name | Observation | Unit | Scale (obs = value / scale) | Set | Noise |",
+            "|-----|------|-------------|------|-------|-----|-------|"]
+    return "\n".join(head + [observation_row(i, o) for i, o in enumerate(OBSERVATIONS)])
+
+
+def reward_row(t: RewardTerm) -> str:
+    return f"| ``{t.key}`` | ``{t.weight}`` | {t.formula} |"
+
+
+def reward_table() -> str:
+    head = ["| Term (``info`` key) | Weight option | Value per interval |", "|------|--------|-------|"]
+    return "\n".join(head + [reward_row(t) for t in TERMS])
+
+
+def info_row(m: InfoMetric) -> str:
+    unit = "bool" if m.kind == "bool" else m.unit
+    return f"| ``{m.name}`` | {unit} | {m.description} |"
+
+
+def alias_row(alias: str, target: str) -> str:
+    return f"| ``{alias}`` | – | the same value as ``{target}`` (the name of drill-env 0.2) |"
+
+
+def info_table() -> str:
+    head = ["| ``info`` key | Unit | Per-interval metric |", "|------|------|-------|"]
+    return "\n".join(head + [info_row(m) for m in METRICS] + [alias_row(a, t) for a, t in INFO_ALIASES.items()])
+
+
+def fill_docstring(doc: str) -> str:
+    """Replace the placeholders ``{observation_table}``, ``{reward_table}``, ``{info_table}``,
+    ``{n_obs}``, ``{n_surface}``, ``{downhole_entries}`` and ``{measured_entries}`` in ``doc``."""
+    n_s = len(SURFACE_NAMES)
+    values = {
+        "observation_table": observation_table(),
+        "reward_table": reward_table(),
+        "info_table": info_table(),
+        "n_obs": str(len(OBSERVATIONS)),
+        "n_surface": str(n_s),
+        "downhole_entries": _ranges(range(n_s, len(OBSERVATIONS))),
+        "measured_entries": _ranges(measured_indices(True)),
+    }
+    # the tables are indented like the docstring's text
+    indent = "    "
+    for k, v in values.items():
+        doc = doc.replace("{" + k + "}", v.replace("\n", "\n" + indent))
+    return doc

@@ -1,0 +1,151 @@
+"""One specification of the env's observations, reward terms and info metrics (drill_env.envs.spec);
+one derived-constants object (drill_env.constants); rpm conversions in one module (drill_env.units);
+the configuration <-> FE assembly dependency one way."""
+
+import ast
+import math
+import re
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import drill_env  # noqa: F401  (registers the env ids)
+from agents import Tuning, make_controller
+from agents.base import OBS_SCALES
+from drill_env.constants import DerivedConstants, derived_constants
+from drill_env.envs import DrillStringEnv, core
+from drill_env.envs import kernel as K
+from drill_env.envs import spec
+from drill_env.envs.config import EnvConfig
+from drill_env.system import DrillSystem
+from drill_env.units import RPM, rad_to_rpm, rpm_to_rad
+
+ROOT = Path(drill_env.__file__).resolve().parent
+
+# the layout of drill-env 0.2: shipped models and the determinism tests depend on it
+LAYOUT = [
+    ("top_drive_speed", 10.0), ("surface_torque", 1000.0), ("hook_load_wob", 10e3), ("block_velocity", 0.01),
+    ("rig_speed_setpoint", 10.0), ("prev_action_speed", 1.0), ("prev_action_wob", 1.0), ("nominal_speed", 10.0),
+    ("nominal_wob", 10e3), ("speed_deviation_avg", 1.0), ("bit_speed_min", 10.0), ("bit_speed_mean", 10.0),
+    ("bit_speed_max", 10.0), ("wob", 10e3), ("tob", 1000.0), ("depth_of_cut", 1e-3), ("bit_velocity", 0.01),
+    ("stuck_fraction", 1.0), ("off_bottom_fraction", 1.0),
+]
+
+
+# ------------------------------------------------------------------ observations
+def test_observation_layout_is_unchanged_and_derived_from_the_spec():
+    assert [(o.name, o.scale) for o in spec.OBSERVATIONS] == LAYOUT
+    assert core.observation_names() == [n for n, _ in LAYOUT] and core.observation_names(False) == [n for n, _ in LAYOUT[:10]]
+    assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction",)}
+    assert (core.SCALE_OMEGA, core.SCALE_TORQUE, core.SCALE_WOB, core.SCALE_VELOCITY, core.SCALE_DOC) == (10.0, 1000.0, 10e3, 0.01, 1e-3)
+    assert spec.measured_indices() == [0, 1, 2, 3] + list(range(10, 19)) and spec.measured_indices(False) == [0, 1, 2, 3]
+    assert OBS_SCALES == dict(LAYOUT)
+    for downhole, n in ((True, 19), (False, 10)):
+        env = gym.make("DrillStringLumped-v0", downhole=downhole)
+        u = env.unwrapped
+        assert env.observation_space.shape == (n,) and u.obs_names == spec.observation_names(downhole)
+        assert np.array_equal(u.physics.measured, spec.measured_indices(downhole))
+        ep = u.physics.ep
+        assert [ep[K.E_S_OM], ep[K.E_S_T], ep[K.E_S_W], ep[K.E_S_V], ep[K.E_S_D], ep[K.E_HIGH]] == [10.0, 1000.0, 10e3, 0.01, 1e-3, spec.OBS_HIGH]
+
+
+def test_controllers_decode_observations_through_the_spec():
+    env = gym.make("DrillStringLumped-v0")
+    t = Tuning.from_env(env)
+    for i, (name, scale) in enumerate(LAYOUT):
+        assert t.entry(name) == (i, scale)
+    ctrl = make_controller("bit_speed", env)
+    assert (ctrl._ib, ctrl._s_ib) == (11, 10.0) and (ctrl._i_wnom, ctrl._s_wnom) == (8, 10e3)
+
+
+def test_reward_terms_and_metrics_come_from_the_spec():
+    assert K.TERMS == spec.TERM_NAMES and K.METRICS == spec.METRIC_NAMES
+    env = gym.make("DrillStringLumped-v0", w_rop=1.5, w_action=0.3, bounce_penalty=7.0)
+    ep = env.unwrapped.physics.ep
+    for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):
+        assert term.weight in EnvConfig.model_fields and ep[slot] == getattr(env.unwrapped.config, term.weight)
+    env.reset(seed=0)
+    _, r, _, _, info = env.step([0.1, 0.1])
+    keys = {t.key for t in spec.TERMS} | set(spec.METRIC_NAMES) | set(spec.INFO_ALIASES)
+    assert keys <= set(info)
+    assert r == pytest.approx(sum(info[t.key] for t in spec.TERMS), rel=1e-12)
+    assert all(isinstance(info[m.name], bool) for m in spec.METRICS if m.kind == "bool")
+
+
+def _doc_tables(doc: str) -> set[str]:
+    """Table rows of the observation, reward and info sections of the docstring (not headers)."""
+    part = doc[doc.index("## Observation space"): doc.index("## Starting state")]
+    rows = {line.strip() for line in part.splitlines() if line.strip().startswith("|")}
+    return {r for r in rows if not re.fullmatch(r"\|[-| ]+\|", r) and not r.startswith(("| Num |", "| Term (", "| ``info`` key |"))}
+
+
+def test_env_docstring_tables_are_the_spec():
+    want = {spec.observation_row(i, o) for i, o in enumerate(spec.OBSERVATIONS)}
+    want |= {spec.reward_row(t) for t in spec.TERMS}
+    want |= {spec.info_row(m) for m in spec.METRICS} | {spec.alias_row(a, n) for a, n in spec.INFO_ALIASES.items()}
+    got = _doc_tables(DrillStringEnv.__doc__)
+    assert want - got == set(), "spec rows missing from the docstring"
+    assert got - want == set(), "docstring rows that are not in the spec"
+    assert "{" not in DrillStringEnv.__doc__.split("## Observation space")[1].split("## Starting state")[0].replace("``{", "")
+
+
+# ------------------------------------------------------------------ derived constants
+def test_derived_constants_is_the_one_object(paper):
+    c = derived_constants(paper)
+    assert isinstance(c, DerivedConstants)
+    pipe = paper.string.sections[0]
+    m = paper.material
+    assert c.zeta_p == pipe.polar_moment * math.sqrt(m.G * m.rho) == c["impedance_pipe"]
+    assert c.W_fs == paper.bit.radius * paper.bit.wear_flat_length * paper.rock.sigma
+    assert c["lambda"] == c.lam and set(c.as_dict()) == set(c.keys()) and c.as_dict()["W_fs"] == c.W_fs
+    assert c.wave_time == paper.string.length / math.sqrt(m.G / m.rho)
+    with pytest.raises(KeyError):
+        c["nope"]
+    s = DrillSystem(paper.replace(**{"top.mode": "top_drive"}))
+    assert s.kp == 50.0 * c.zeta_p and s.law.W_fs == c.W_fs and s.law.T_fs == pytest.approx(c.T_fs, rel=1e-15)
+    ph = gym.make("DrillStringLumped-v0").unwrapped.physics
+    t = Tuning.from_physics(ph)
+    assert ph.zeta_p == t.zeta_p == ph.constants.zeta_p and ph.W_fs == t.w_fs == ph.constants.W_fs
+    assert t.t_fs == ph.constants.T_fs and t.c_p == ph.constants.C_p and t.wave_time == ph.constants.wave_time
+    # the rock of a scenario updates the system's constants
+    s.set_rock(mu=0.5)
+    assert s.constants.T_fs == pytest.approx(s.law.T_fs, rel=1e-15) and s.constants.T_fs < c.T_fs
+
+
+def _runtime_imports(path: Path) -> set[str]:
+    """Modules imported by ``path`` outside ``if TYPE_CHECKING:`` blocks and functions."""
+    tree = ast.parse(path.read_text())
+    out = set()
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom):
+            out.add("." * node.level + (node.module or ""))
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+    return out
+
+
+def test_config_and_fem_depend_one_way():
+    assert ".config" not in _runtime_imports(ROOT / "fem.py")
+    assert ".config" not in _runtime_imports(ROOT / "constants.py")
+    assert ".fem" in _runtime_imports(ROOT / "config.py")  # the stability check, at module level
+    cfg_src = (ROOT / "config.py").read_text()
+    assert "from .fem import" not in cfg_src.split("class SectionConfig")[1]  # no local import left
+
+
+# ------------------------------------------------------------------ units
+def test_rpm_conversions_live_in_units():
+    for x in (1.0, 55.0, 120.0, 250.0, 3.7):
+        assert rpm_to_rad(x) == pytest.approx(x * RPM, rel=1e-15)
+        assert rad_to_rpm(rpm_to_rad(x)) == pytest.approx(x, rel=1e-15)
+    assert K.RPM is RPM or K.RPM == RPM
+    pat = re.compile(r"2(\.0)? \* (math|np)\.pi / 60|60(\.0)? / \(2(\.0)? \* (math|np)\.pi\)|math\.pi / 30")
+    # drill_env/sweep.py is being turned into a package: its rpm helper moves onto drill_env.units there
+    exempt = {"units.py", "sweep.py"}
+    found = []
+    for p in list(ROOT.rglob("*.py")) + list((ROOT.parent / "agents").rglob("*.py")):
+        if p.name in exempt:
+            continue
+        found += [f"{p.name}: {line.strip()}" for line in p.read_text().splitlines() if pat.search(line)]
+    assert not found, found
