@@ -141,8 +141,7 @@ def test_rpm_conversions_live_in_units():
         assert rad_to_rpm(rpm_to_rad(x)) == pytest.approx(x, rel=1e-15)
     assert K.RPM is RPM or K.RPM == RPM
     pat = re.compile(r"2(\.0)? \* (math|np)\.pi / 60|60(\.0)? / \(2(\.0)? \* (math|np)\.pi\)|math\.pi / 30")
-    # drill_env/sweep.py is being turned into a package: its rpm helper moves onto drill_env.units there
-    exempt = {"units.py", "sweep.py"}
+    exempt = {"units.py"}
     found = []
     for p in list(ROOT.rglob("*.py")) + list((ROOT.parent / "agents").rglob("*.py")):
         if p.name in exempt:

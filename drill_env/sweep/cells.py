@@ -13,6 +13,7 @@ import math
 from typing import Any, Callable, Mapping, Sequence
 
 from ..config import DrillConfig
+from ..units import rad_to_rpm
 from .registry import resolve_runner
 
 __all__ = [
@@ -64,7 +65,7 @@ def _finite(x):
 
 
 def _rpm(w):
-    return None if w is None else float(w) * 60.0 / (2.0 * math.pi)
+    return None if w is None else rad_to_rpm(float(w))
 
 
 def blank_record(index: int, params: Mapping[str, Any], wob_kn: Any, rpm: Any, status: str, error: str) -> dict:
