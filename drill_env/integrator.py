@@ -42,9 +42,24 @@ linearly over each call, so the caller may change them every control interval.
 
 Layout
 ------
-``state`` is one float64 vector: axial displacements and velocities, torsional angles and
-velocities, then the scalars indexed by the ``S_*`` constants; ``surf`` is the rock surface
-under the blades (one blade spacing). :func:`run` advances one system; :func:`run_batch` advances many in parallel.
+Every kernel argument is a plain float64 array whose layout is given by the index constants below:
+
+* ``p`` (``P_SIZE``): step, top-boundary and drive parameters (``P_*``);
+* ``law`` (7): the bit–rock constants, :meth:`drill_env.bit_rock.BitRockLaw.array`;
+* ``axial``, ``torsion`` (``M_ROWS`` × nodes): the two chains of the model, one row per ``M_*``
+  quantity (:func:`pack_chain`, built once by :class:`drill_env.system.DrillSystem`);
+* ``state``: axial displacements and velocities, torsional angles and velocities, then the
+  scalars indexed by the ``S_*`` constants (:func:`state_size`);
+* ``surf``: the rock surface under the blades (one blade spacing);
+* ``ctrl`` (4): set-point and hook-load ramps of the call; ``out`` (rows × ``N_CHANNELS``):
+  samples, columns in :data:`CHANNELS` order; ``acc`` (``N_ACC``): the call's statistics (``A_*``).
+
+:func:`run` advances one system (the Gymnasium kernel calls it too); :func:`run_batch` advances
+many in parallel. One step of :func:`run` is a sequence of small inlined helpers, in order:
+string forces (:func:`_chain_forces`), damping power, top boundary (:func:`_top_boundary`),
+free velocities, bit (:func:`_bit`), positions, the blades' cut of the rock surface
+(:func:`drill_env.bit_rock.sweep_surface`), energy terms, end-of-step scalars, statistics
+(:func:`_accumulate`) and the output row (:func:`_record`).
 """
 
 from __future__ import annotations
@@ -56,22 +71,28 @@ from numba import njit, prange
 
 from .bit_rock import AXIAL_STICK, BOUNCE, STICK, solve_bit, surface_ahead, sweep_surface
 
-# ---- parameter vector --------------------------------------------------------------------
-P_DT = 0
+# ---- parameter vector p ------------------------------------------------------------------
+P_DT = 0  # integration step [s]
 P_TOP_MODE = 1  # 0 imposed, 1 top drive
 P_J_TOP = 2  # top-drive inertia added to node 0 [kg m^2]
-P_KP = 3
-P_KI = 4
-P_TMAX = 5
+P_KP = 3  # speed-loop proportional gain [N m s/rad]
+P_KI = 4  # speed-loop integral gain [N m/rad]
+P_TMAX = 5  # top-drive torque limit, either direction [N m]
 P_DPHI = 6  # rock-surface grid spacing [rad]
-P_NSURF = 7  # rock-surface grid points over one blade spacing
-P_LAW = 8  # 6 bit-rock constants follow (BitRockLaw.array())
-P_TRACK_ENERGY = 14
-P_DRIVE = 15  # top-drive speed loop: 0 plain PI on the set-point, 1 torque feedback through the set-point
-P_FB_GAIN = 16  # torque-feedback gain [rad/s per N m] (speed command lowered by gain × high-passed surface torque)
-P_FB_TAU = 17  # time constant of the low-pass whose residual is the high-passed surface torque [s]
-P_STOP_ON_BOUNCE = 18  # 1: stop at the first lift-off (the paper's program), 0: drill on through it
-P_SIZE = 19
+P_TRACK_ENERGY = 7  # 1: accumulate the energy terms S_E_*
+P_DRIVE = 8  # top-drive speed loop: 0 plain PI on the set-point, 1 torque feedback through the set-point
+P_FB_GAIN = 9  # torque-feedback gain [rad/s per N m] (speed command lowered by gain × high-passed surface torque)
+P_FB_TAU = 10  # time constant of the low-pass whose residual is the high-passed surface torque [s]
+P_STOP_ON_BOUNCE = 11  # 1: stop at the first lift-off (the paper's program), 0: drill on through it
+P_SIZE = 12
+
+# ---- model chains: ``axial`` and ``torsion`` are (M_ROWS, nodes) arrays, one row each -------
+M_MASS = 0  # node mass [kg] / inertia [kg m^2]; node 0 is the top, the last node the bit
+M_K = 1  # stiffness of element e, joining nodes e and e+1 [N/m] / [N m/rad]; last column 0 (unused)
+M_C = 2  # damping of element e [N s/m] / [N m s/rad]; last column 0 (unused)
+M_DRAG = 3  # node damping to ground [N s/m] / [N m s/rad]
+M_FORCE = 4  # constant nodal load (buoyed weight; none torsionally) [N] / [N m]
+M_ROWS = 5
 
 # ---- scalars appended to the state -------------------------------------------------------
 S_T = 0  # time [s]
@@ -83,21 +104,18 @@ S_SURF_K = 5  # grid point the blades passed last (whole angle k * dphi, not red
 S_W = 6  # weight on bit of the last step [N]
 S_TOB = 7  # torque on bit [N m]
 S_DOC = 8  # depth of cut [m]
-S_WF = 9  # wear-flat normal force [N]
-S_TMOTOR = 10  # motor (or rig reaction) torque [N m]
-S_BACKWARD = 11  # 1 when the bit turned backwards (Ω < 0) in the last step
-S_E_RIG = 12  # work of the rig torque on the top node [J]
-S_E_HOOK = 13  # work of the hook load [J]
-S_E_GRAV = 14  # work of gravity [J]
-S_E_DAMP = 15  # energy dissipated by damping [J]
-S_E_BIT = 16  # work done by the string on the rock at the bit [J]
-S_SP_OMEGA = 17  # speed set-point at the end of the last call [rad/s]
-S_SP_HOOK = 18  # hook load at the end of the last call [N]
-S_T_LP = 19  # low-passed surface torque of the torque-feedback drive [N m]
-S_SURF_PENDING = 20  # depth the blades cut at grid point S_SURF_K, final once they leave its cell [m]
-N_SCALARS = 21
+S_E_RIG = 9  # work of the rig torque on the top node [J]
+S_E_HOOK = 10  # work of the hook load [J]
+S_E_GRAV = 11  # work of gravity [J]
+S_E_DAMP = 12  # energy dissipated by damping [J]
+S_E_BIT = 13  # work done by the string on the rock at the bit [J]
+S_SP_OMEGA = 14  # speed set-point at the end of the last call [rad/s]
+S_SP_HOOK = 15  # hook load at the end of the last call [N]
+S_T_LP = 16  # low-passed surface torque of the torque-feedback drive [N m]
+S_SURF_PENDING = 17  # depth the blades cut at grid point S_SURF_K, final once they leave its cell [m]
+N_SCALARS = 18
 
-# ---- sampled output channels -------------------------------------------------------------
+# ---- sampled output channels (columns of ``out``; :func:`_record` writes them) -----------
 CHANNELS = (
     "t",  # [s]
     "bit_omega",  # [rad/s]
@@ -120,7 +138,7 @@ CHANNELS = (
 C = {name: i for i, name in enumerate(CHANNELS)}
 N_CHANNELS = len(CHANNELS)
 
-# ---- per-call statistics (acc) -----------------------------------------------------------
+# ---- per-call statistics (acc; :func:`_accumulate` adds each step) -------------------------
 A_STEPS = 0
 A_OMEGA_SUM = 1
 A_OMEGA_MIN = 2
@@ -153,10 +171,27 @@ N_ACC = 28
 
 
 def state_size(n_axial: int, n_torsion: int) -> int:
+    """Length of the state vector of a system with ``n_axial`` and ``n_torsion`` nodes."""
     return 2 * n_axial + 2 * n_torsion + N_SCALARS
 
 
+def pack_chain(mass: np.ndarray, k: np.ndarray, c: np.ndarray, drag: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """One chain of the model as the kernels read it: a C-contiguous (``M_ROWS``, nodes) array,
+    rows ``M_*``; the element rows ``k``, ``c`` (nodes − 1 values) end with an unused 0."""
+    n = mass.size
+    if k.size != n - 1 or c.size != n - 1 or drag.size != n or force.size != n:
+        raise ValueError(f"chain of {n} nodes needs {n - 1} element and {n} node values")
+    arr = np.zeros((M_ROWS, n))
+    arr[M_MASS] = mass
+    arr[M_K, : n - 1] = k
+    arr[M_C, : n - 1] = c
+    arr[M_DRAG] = drag
+    arr[M_FORCE] = force
+    return arr
+
+
 def new_acc() -> np.ndarray:
+    """Statistics array ready for a call (:func:`reset_acc`)."""
     acc = np.zeros(N_ACC)
     reset_acc(acc)
     return acc
@@ -164,6 +199,7 @@ def new_acc() -> np.ndarray:
 
 @njit(cache=True)
 def reset_acc(acc):
+    """Empty the statistics: sums and counts 0, minima +inf, maxima −inf."""
     acc[:] = 0.0
     acc[A_OMEGA_MIN] = np.inf
     acc[A_OMEGA_MAX] = -np.inf
@@ -176,9 +212,207 @@ def reset_acc(acc):
     acc[A_TOB_MIN] = np.inf
 
 
+# ---- one step, piece by piece (inlined into run; the order of every floating-point operation is
+# ---- part of the results: the tests compare trajectories bit for bit) ---------------------
+@njit(cache=True, inline="always")
+def _chain_forces(k, c, drag, f, u, v, s, out):
+    """Element forces ``s[e] = k (u[e+1] − u[e]) + c (v[e+1] − v[e])`` (tension positive) of one
+    chain, then the node forces ``out = f − drag v + s[i] − s[i−1]``: everything but the bit law
+    and the top boundary. Neither loop carries a dependence, so both vectorise."""
+    n = u.size
+    for e in range(n - 1):
+        s[e] = k[e] * (u[e + 1] - u[e]) + c[e] * (v[e + 1] - v[e])
+    if n > 1:
+        out[0] = f[0] - drag[0] * v[0] + s[0]
+        for i in range(1, n - 1):
+            out[i] = f[i] - drag[i] * v[i] + s[i] - s[i - 1]
+        out[n - 1] = f[n - 1] - drag[n - 1] * v[n - 1] - s[n - 2]
+    else:
+        out[0] = f[0] - drag[0] * v[0]
+
+
+@njit(cache=True, inline="always")
+def _damping_power(ca, dra, va, ct, drt, wt):
+    """Power dissipated by the string's damping at the start of the step: element dashpots, axial
+    then torsional, then the drag to ground, axial then torsional (in this order of summation)."""
+    e_damp = 0.0
+    for e in range(va.size - 1):
+        dv = va[e + 1] - va[e]
+        e_damp += ca[e] * dv * dv
+    for e in range(wt.size - 1):
+        dw = wt[e + 1] - wt[e]
+        e_damp += ct[e] * dw * dw
+    for i in range(va.size):
+        e_damp += dra[i] * va[i] * va[i]
+    for i in range(wt.size):
+        e_damp += drt[i] * wt[i] * wt[i]
+    return e_damp
+
+
+@njit(cache=True, inline="always")
+def _top_boundary(p, sc, om_sp, t_surf, w_top, f_top, m_top, dt):
+    """End-of-step speed of the top node and the torque on it, ``(w_top_new, t_mot)``. Imposed: the
+    set-point, and the rig's reaction torque. Top drive (extra inertia ``p[P_J_TOP]``): PI on the
+    speed error (with ``p[P_DRIVE] = 1`` the command lowered by the high-passed surface torque,
+    low-pass state ``sc[S_T_LP]``), four-quadrant torque limit, the integral ``sc[S_PI_INT]``
+    frozen while saturated against the error (anti-windup)."""
+    if int(p[P_TOP_MODE]) == 0:
+        w_new = om_sp
+        # rig reaction torque on the top node (what the rig must apply to impose the speed)
+        t_mot = m_top * (w_new - w_top) / dt - f_top
+        return w_new, t_mot
+    if int(p[P_DRIVE]) == 1:
+        # torque feedback through the speed command (soft torque / Z-torque): lower the command by
+        # gain × high-passed surface torque (surface torque minus its low-pass)
+        sc[S_T_LP] += (dt / p[P_FB_TAU]) * (t_surf - sc[S_T_LP])
+        err = om_sp - p[P_FB_GAIN] * (t_surf - sc[S_T_LP]) - w_top
+    else:
+        err = om_sp - w_top
+    t_cmd = p[P_KP] * err + p[P_KI] * sc[S_PI_INT]
+    tmax = p[P_TMAX]
+    if t_cmd > tmax:
+        t_mot = tmax
+        if err < 0.0:
+            sc[S_PI_INT] += dt * err
+    elif t_cmd < -tmax:
+        t_mot = -tmax
+        if err > 0.0:
+            sc[S_PI_INT] += dt * err
+    else:
+        t_mot = t_cmd
+        sc[S_PI_INT] += dt * err
+    return w_top + dt * (f_top + t_mot) / (m_top + p[P_J_TOP]), t_mot
+
+
+@njit(cache=True, inline="always")
+def _kick(v, dt_m, f, first):
+    """Free velocities: ``v += dt/m f`` from node ``first`` on (the bit law comes after)."""
+    for i in range(first, v.size):
+        v[i] += dt_m[i] * f[i]
+
+
+@njit(cache=True, inline="always")
+def _unkick(v, dt_m, f, first):
+    """Undo :func:`_kick` (the stop at a lift-off keeps the last consistent state)."""
+    for i in range(first, v.size):
+        v[i] -= dt_m[i] * f[i]
+
+
+@njit(cache=True, inline="always")
+def _drift(u, v, dt):
+    """Positions from the end-of-step velocities: ``u += dt v``."""
+    for i in range(u.size):
+        u[i] += dt * v[i]
+
+
+@njit(cache=True, inline="always")
+def _bit(law, surf, dphi, blade, u_b, phi_b, v_free, w_free, dt_m, dt_i, stuck, backward):
+    """The bit over one step: depth of cut at the start of the step, ``d = n [U − s(Φ mod 2π/n)]``
+    (O(1) look-up of the rock surface ahead of the blades), then the law at the velocity level
+    (:func:`drill_env.bit_rock.solve_bit`). Returns ``(d, V, Ω, W, T, regime)``."""
+    d = law[0] * (u_b - surface_ahead(surf, dphi, blade, phi_b))
+    V, Om, W, T, _wf, regime = solve_bit(law, v_free, w_free, dt_m, dt_i, d, stuck, backward)
+    return d, V, Om, W, T, regime
+
+
+@njit(cache=True, inline="always")
+def _energy_terms(sc, fa, ft, ua, va, pt, wt, dt, e_damp, t_mot, hook, u_top0, p_top0, u_b0, phi_b0, W, T):
+    """Add the step's work of the rig, the hook load, gravity and the bit, and its damping loss,
+    to the energy scalars ``S_E_*`` (``*0``: positions at the start of the step)."""
+    ib = ua.size - 1
+    jb = pt.size - 1
+    sc[S_E_DAMP] += dt * e_damp
+    sc[S_E_RIG] += t_mot * (pt[0] - p_top0)
+    sc[S_E_HOOK] += -hook * (ua[0] - u_top0)
+    eg = 0.0
+    for i in range(ua.size):
+        eg += fa[i] * va[i]
+    for i in range(pt.size):
+        eg += ft[i] * wt[i]
+    sc[S_E_GRAV] += dt * eg
+    sc[S_E_BIT] += W * (ua[ib] - u_b0) + T * (pt[jb] - phi_b0)
+
+
+@njit(cache=True, inline="always")
+def _accumulate(acc, ua, va, wt, was_stuck, prev_regime, regime, d, nb, W, T, t_surf, dt):
+    """Add one step to the call's statistics ``acc`` (sums, extremes, regime counts, stick entries,
+    lift-offs and the highest flight); ``was_stuck``, ``prev_regime``: the previous step's."""
+    ib = ua.size - 1
+    om_bit = wt[wt.size - 1]
+    v_bit = va[ib]
+    w_top = wt[0]
+    if regime == STICK and not was_stuck:
+        acc[A_STICK_ENTRIES] += 1.0
+    if regime == BOUNCE:
+        acc[A_OFF_BOTTOM] += 1.0
+        if prev_regime != BOUNCE:
+            acc[A_LIFTOFFS] += 1.0
+        if -d / nb > acc[A_FLIGHT_MAX]:
+            acc[A_FLIGHT_MAX] = -d / nb
+    acc[A_STEPS] += 1.0
+    acc[A_OMEGA_SUM] += om_bit
+    acc[A_OMEGA_SQ] += om_bit * om_bit
+    if om_bit < acc[A_OMEGA_MIN]:
+        acc[A_OMEGA_MIN] = om_bit
+    if om_bit > acc[A_OMEGA_MAX]:
+        acc[A_OMEGA_MAX] = om_bit
+    if regime == STICK:
+        acc[A_STUCK] += 1.0
+    if regime == AXIAL_STICK:
+        acc[A_AXIAL_STICK] += 1.0
+    acc[A_BACKWARD] += 1.0 if om_bit < 0.0 else 0.0
+    acc[A_WOB_SUM] += W
+    acc[A_TOB_SUM] += T
+    if T < acc[A_TOB_MIN]:
+        acc[A_TOB_MIN] = T
+    acc[A_DOC_SUM] += d
+    acc[A_V_SUM] += v_bit
+    acc[A_TSURF_SUM] += t_surf
+    acc[A_TOP_OMEGA_SUM] += w_top
+    acc[A_BIT_ENERGY] += dt * (T * om_bit + W * v_bit)
+    if t_surf < acc[A_TSURF_MIN]:
+        acc[A_TSURF_MIN] = t_surf
+    if t_surf > acc[A_TSURF_MAX]:
+        acc[A_TSURF_MAX] = t_surf
+    if w_top < acc[A_TOP_OMEGA_MIN]:
+        acc[A_TOP_OMEGA_MIN] = w_top
+    if w_top > acc[A_TOP_OMEGA_MAX]:
+        acc[A_TOP_OMEGA_MAX] = w_top
+    if W < acc[A_WOB_MIN]:
+        acc[A_WOB_MIN] = W
+    if W > acc[A_WOB_MAX]:
+        acc[A_WOB_MAX] = W
+    acc[A_DEPTH1] = ua[ib]
+
+
+@njit(cache=True, inline="always")
+def _record(o, sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime):
+    """Write the end-of-step sample ``o`` (one row of ``out``, columns in ``CHANNELS`` order)."""
+    ib = ua.size - 1
+    jb = pt.size - 1
+    o[0] = sc[S_T]
+    o[1] = wt[jb]
+    o[2] = wt[0]
+    o[3] = va[ib]
+    o[4] = W
+    o[5] = hook
+    o[6] = T
+    o[7] = t_surf
+    o[8] = d
+    o[9] = 1.0 if regime == STICK else 0.0
+    o[10] = ua[ib]
+    o[11] = pt[jb]
+    o[12] = va[0]
+    o[13] = t_mot
+    o[14] = regime
+    o[15] = om_sp
+    o[16] = 1.0 if regime == BOUNCE else 0.0
+
+
+# ---- the kernels -----------------------------------------------------------------------------
 @njit(cache=True)
-def run(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc):
-    """Advance one drilling system by ``n_steps`` steps of ``p[P_DT]``.
+def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc):
+    """Advance one drilling system by ``n_steps`` steps of ``p[P_DT]`` (layouts: module docstring).
 
     ``ctrl = (omega_sp_start, omega_sp_end, hook_start, hook_end)``: the rig speed set-point
     [rad/s] and hook load [N] ramp linearly across the call. ``out`` (rows × ``N_CHANNELS``)
@@ -186,55 +420,23 @@ def run(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, 
     the call's statistics; ``surf`` is the rock surface under the blades. Returns the number of
     steps taken (fewer than asked only if the bit lifted off with ``p[P_STOP_ON_BOUNCE] = 1``).
     """
-    return _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc)
-
-
-@njit(cache=True, parallel=True)
-def run_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc, taken, active):
-    """Advance ``N`` systems of the same mesh in parallel (one ``prange`` iteration per system).
-
-    Per-system arrays gain a leading axis of length ``N``: ``p`` (N, P_SIZE), ``law`` (N, 6),
-    ``state``, ``surf``, ``ctrl`` (N, 4), ``out`` (N, rows, N_CHANNELS), ``acc`` (N, N_ACC); the
-    model arrays are shared. Systems with ``active[i] == 0`` are skipped. ``taken[i]`` receives
-    the steps taken. Each system runs exactly the floating-point operations of :func:`run`.
-    """
-    n = state.shape[0]
-    for i in prange(n):
-        if active[i] != 0:
-            taken[i] = _run_one(p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], surf[i], n_steps, ctrl[i], out[i], out_every, acc[i])
-        else:
-            taken[i] = 0
-
-
-@njit(cache=True)
-def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_steps, ctrl, out, out_every, acc):
-    """Body of :func:`run` (shared with :func:`run_batch`)."""
     dt = p[P_DT]
-    na = ma.size
-    nt = mt.size
+    na = axial.shape[1]
+    nt = torsion.shape[1]
+    ma, ka, ca, dra, fa = axial[M_MASS], axial[M_K], axial[M_C], axial[M_DRAG], axial[M_FORCE]
+    mt, kt, ct, drt, ft = torsion[M_MASS], torsion[M_K], torsion[M_C], torsion[M_DRAG], torsion[M_FORCE]
     ua = state[0:na]
     va = state[na : 2 * na]
     pt = state[2 * na : 2 * na + nt]
     wt = state[2 * na + nt : 2 * na + 2 * nt]
     sc = state[2 * na + 2 * nt :]
-    top_mode = int(p[P_TOP_MODE])
-    j_top = p[P_J_TOP]
-    kp = p[P_KP]
-    ki = p[P_KI]
-    tmax = p[P_TMAX]
     dphi = p[P_DPHI]
     stop_on_bounce = p[P_STOP_ON_BOUNCE] > 0.0
     track = p[P_TRACK_ENERGY] > 0.0
-    drive = int(p[P_DRIVE])
-    fb_gain = p[P_FB_GAIN]
-    fb_tau = p[P_FB_TAU]
     nb = law[0]
     blade = 2.0 * math.pi / nb
     ib = na - 1  # bit node, axial
     jb = nt - 1  # bit node, torsion
-    a_u = dt / ma[ib]
-    a_t = dt / mt[jb]
-    m_top_t = mt[0] + j_top
     fa_loc = np.empty(na)
     ft_loc = np.empty(nt)
     sa = np.empty(max(na - 1, 1))  # element forces (tension positive)
@@ -254,192 +456,71 @@ def _run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n_st
         frac = (step + 1.0) / n_steps
         om_sp = ctrl[0] + (ctrl[1] - ctrl[0]) * frac
         hook = ctrl[2] + (ctrl[3] - ctrl[2]) * frac
-        # ---------------- axial internal + external forces (everything but the bit) -------
-        # element forces first, then nodes: neither loop carries a dependence, so both vectorise
-        for e in range(na - 1):
-            sa[e] = ka[e] * (ua[e + 1] - ua[e]) + ca[e] * (va[e + 1] - va[e])
-        if na > 1:
-            fa_loc[0] = fa[0] - dra[0] * va[0] + sa[0]
-            for i in range(1, na - 1):
-                fa_loc[i] = fa[i] - dra[i] * va[i] + sa[i] - sa[i - 1]
-            fa_loc[na - 1] = fa[na - 1] - dra[na - 1] * va[na - 1] - sa[na - 2]
-        else:
-            fa_loc[0] = fa[0] - dra[0] * va[0]
+        # string forces at the start of the step; the hook load acts on the top node
+        _chain_forces(ka, ca, dra, fa, ua, va, sa, fa_loc)
         fa_loc[0] -= hook
-        # ---------------- torsional forces (at least two nodes: rig and bit) -----------------
-        for e in range(nt - 1):
-            st[e] = kt[e] * (pt[e + 1] - pt[e]) + ct[e] * (wt[e + 1] - wt[e])
-        ft_loc[0] = ft[0] - drt[0] * wt[0] + st[0]
-        for i in range(1, nt - 1):
-            ft_loc[i] = ft[i] - drt[i] * wt[i] + st[i] - st[i - 1]
-        ft_loc[nt - 1] = ft[nt - 1] - drt[nt - 1] * wt[nt - 1] - st[nt - 2]
-        e_damp = 0.0
-        if track:
-            for e in range(na - 1):
-                dv = va[e + 1] - va[e]
-                e_damp += ca[e] * dv * dv
-            for e in range(nt - 1):
-                dw = wt[e + 1] - wt[e]
-                e_damp += ct[e] * dw * dw
-            for i in range(na):
-                e_damp += dra[i] * va[i] * va[i]
-            for i in range(nt):
-                e_damp += drt[i] * wt[i] * wt[i]
-        # surface (pipe) torque at the top: torque carried by the first element
-        t_surf = -st[0]
-        # ---------------- top boundary ----------------------------------------------------
-        w_top_old = wt[0]
-        if top_mode == 0:
-            w_top_new = om_sp
-            # rig reaction torque on the top node (what the rig must apply to impose the speed)
-            t_mot = mt[0] * (w_top_new - w_top_old) / dt - ft_loc[0]
-        else:
-            if drive == 1:
-                # torque feedback through the speed command (soft torque / Z-torque): lower the
-                # command by gain × high-passed surface torque (surface torque minus its low-pass)
-                sc[S_T_LP] += (dt / fb_tau) * (t_surf - sc[S_T_LP])
-                err = om_sp - fb_gain * (t_surf - sc[S_T_LP]) - w_top_old
-            else:
-                err = om_sp - w_top_old
-            t_cmd = kp * err + ki * sc[S_PI_INT]
-            if t_cmd > tmax:
-                t_mot = tmax
-                if err < 0.0:
-                    sc[S_PI_INT] += dt * err
-            elif t_cmd < -tmax:
-                t_mot = -tmax
-                if err > 0.0:
-                    sc[S_PI_INT] += dt * err
-            else:
-                t_mot = t_cmd
-                sc[S_PI_INT] += dt * err
-            w_top_new = w_top_old + dt * (ft_loc[0] + t_mot) / m_top_t
-        # ---------------- free velocities ---------------------------------------------------
-        v_old_bit = va[ib]
-        w_old_bit = wt[jb]
-        for i in range(na):
-            va[i] += ia[i] * fa_loc[i]
-        for i in range(1, nt):
-            wt[i] += it[i] * ft_loc[i]
-        Vf = va[ib]
-        Wf_ = wt[jb]
-        # ---------------- bit–rock law -------------------------------------------------------
-        # depth of cut at the start of the step: n [U − s(Φ mod 2π/n)], O(1) look-up of the surface
-        stuck = sc[S_STUCK] > 0.0
-        phi_b = pt[jb]
+        _chain_forces(kt, ct, drt, ft, pt, wt, st, ft_loc)
+        e_damp = _damping_power(ca, dra, va, ct, drt, wt) if track else 0.0
+        t_surf = -st[0]  # surface (pipe) torque: the torque carried by the top element
+        w_top, t_mot = _top_boundary(p, sc, om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
+        backward = wt[jb] < 0.0
+        # free velocities (the top node's comes from the top boundary), then the bit law
+        _kick(va, ia, fa_loc, 0)
+        _kick(wt, it, ft_loc, 1)
+        was_stuck = sc[S_STUCK] > 0.0
         u_b = ua[ib]
-        d = nb * (u_b - surface_ahead(surf, dphi, blade, phi_b))
-        res_V, res_W, W, T, wflat, regime = solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, w_old_bit < 0.0)
+        phi_b = pt[jb]
+        d, V, Om, W, T, regime = _bit(law, surf, dphi, blade, u_b, phi_b, va[ib], wt[jb], ia[ib], it[jb], was_stuck, backward)
         if regime == BOUNCE and stop_on_bounce:
-            # the paper's program stops here: keep the last consistent state (undo the free velocities)
-            for i in range(na):
-                va[i] -= ia[i] * fa_loc[i]
-            for i in range(1, nt):
-                wt[i] -= it[i] * ft_loc[i]
+            # the paper's program stops here: keep the last consistent state
+            _unkick(va, ia, fa_loc, 0)
+            _unkick(wt, it, ft_loc, 1)
             sc[S_STATUS] = 1.0
             sc[S_REGIME] = BOUNCE
             sc[S_DOC] = d
             break
-        va[ib] = res_V
-        wt[jb] = res_W
-        wt[0] = w_top_new
-        # ---------------- positions -----------------------------------------------------------
-        u_top_old = ua[0]
-        for i in range(na):
-            ua[i] += dt * va[i]
-        p_top_old = pt[0]
-        for i in range(nt):
-            pt[i] += dt * wt[i]
-        # ---------------- the blades cut the rock surface ---------------------------------------
+        va[ib] = V
+        wt[jb] = Om
+        wt[0] = w_top
+        u_top0 = ua[0]
+        p_top0 = pt[0]
+        _drift(ua, va, dt)
+        _drift(pt, wt, dt)
+        # the blades cut the rock surface they swept
         k_s, pend = sweep_surface(surf, dphi, sc[S_SURF_K], sc[S_SURF_PENDING], phi_b, pt[jb], u_b, ua[ib])
         sc[S_SURF_K] = k_s
         sc[S_SURF_PENDING] = pend
-        # ---------------- bookkeeping ---------------------------------------------------------
         if track:
-            sc[S_E_DAMP] += dt * e_damp
-            sc[S_E_RIG] += t_mot * (pt[0] - p_top_old)
-            sc[S_E_HOOK] += -hook * (ua[0] - u_top_old)
-            eg = 0.0
-            for i in range(na):
-                eg += fa[i] * va[i]
-            for i in range(nt):
-                eg += ft[i] * wt[i]
-            sc[S_E_GRAV] += dt * eg
-            sc[S_E_BIT] += W * (ua[ib] - u_b) + T * (pt[jb] - phi_b)
-        if regime == STICK and not stuck:
-            acc[A_STICK_ENTRIES] += 1.0
-        if regime == BOUNCE:
-            acc[A_OFF_BOTTOM] += 1.0
-            if sc[S_REGIME] != BOUNCE:
-                acc[A_LIFTOFFS] += 1.0
-            if -d / nb > acc[A_FLIGHT_MAX]:
-                acc[A_FLIGHT_MAX] = -d / nb
+            _energy_terms(sc, fa, ft, ua, va, pt, wt, dt, e_damp, t_mot, hook, u_top0, p_top0, u_b, phi_b, W, T)
+        _accumulate(acc, ua, va, wt, was_stuck, sc[S_REGIME], regime, d, nb, W, T, t_surf, dt)
         sc[S_STUCK] = 1.0 if regime == STICK else 0.0
         sc[S_REGIME] = regime
         sc[S_W] = W
         sc[S_TOB] = T
         sc[S_DOC] = d
-        sc[S_WF] = wflat
-        sc[S_TMOTOR] = t_mot
-        om_bit = wt[jb]
-        back = 1.0 if om_bit < 0.0 else 0.0
-        sc[S_BACKWARD] = back
         sc[S_T] += dt
         steps += 1
-        acc[A_STEPS] += 1.0
-        acc[A_OMEGA_SUM] += om_bit
-        acc[A_OMEGA_SQ] += om_bit * om_bit
-        if om_bit < acc[A_OMEGA_MIN]:
-            acc[A_OMEGA_MIN] = om_bit
-        if om_bit > acc[A_OMEGA_MAX]:
-            acc[A_OMEGA_MAX] = om_bit
-        if regime == STICK:
-            acc[A_STUCK] += 1.0
-        if regime == AXIAL_STICK:
-            acc[A_AXIAL_STICK] += 1.0
-        acc[A_BACKWARD] += back
-        acc[A_WOB_SUM] += W
-        acc[A_TOB_SUM] += T
-        if T < acc[A_TOB_MIN]:
-            acc[A_TOB_MIN] = T
-        acc[A_DOC_SUM] += d
-        acc[A_V_SUM] += va[ib]
-        acc[A_TSURF_SUM] += t_surf
-        acc[A_TOP_OMEGA_SUM] += wt[0]
-        acc[A_BIT_ENERGY] += dt * (T * om_bit + W * va[ib])
-        if t_surf < acc[A_TSURF_MIN]:
-            acc[A_TSURF_MIN] = t_surf
-        if t_surf > acc[A_TSURF_MAX]:
-            acc[A_TSURF_MAX] = t_surf
-        if wt[0] < acc[A_TOP_OMEGA_MIN]:
-            acc[A_TOP_OMEGA_MIN] = wt[0]
-        if wt[0] > acc[A_TOP_OMEGA_MAX]:
-            acc[A_TOP_OMEGA_MAX] = wt[0]
-        if W < acc[A_WOB_MIN]:
-            acc[A_WOB_MIN] = W
-        if W > acc[A_WOB_MAX]:
-            acc[A_WOB_MAX] = W
-        acc[A_DEPTH1] = ua[ib]
         if out_every > 0 and (step + 1) % out_every == 0 and row < nrows:
-            o = out[row]
-            o[0] = sc[S_T]
-            o[1] = om_bit
-            o[2] = wt[0]
-            o[3] = va[ib]
-            o[4] = W
-            o[5] = hook
-            o[6] = T
-            o[7] = t_surf
-            o[8] = d
-            o[9] = 1.0 if regime == STICK else 0.0
-            o[10] = ua[ib]
-            o[11] = pt[jb]
-            o[12] = va[0]
-            o[13] = t_mot
-            o[14] = regime
-            o[15] = om_sp
-            o[16] = 1.0 if regime == BOUNCE else 0.0
+            _record(out[row], sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime)
             row += 1
     sc[S_SP_OMEGA] = ctrl[1]
     sc[S_SP_HOOK] = ctrl[3]
     return steps
+
+
+@njit(cache=True, parallel=True)
+def run_batch(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc, taken, active):
+    """Advance ``N`` systems of the same mesh in parallel (one ``prange`` iteration per system).
+
+    Per-system arrays gain a leading axis of length ``N``: ``p`` (N, P_SIZE), ``law`` (N, 7),
+    ``state``, ``surf``, ``ctrl`` (N, 4), ``out`` (N, rows, N_CHANNELS), ``acc`` (N, N_ACC); the
+    model chains ``axial``, ``torsion`` are shared. Systems with ``active[i] == 0`` are skipped.
+    ``taken[i]`` receives the steps taken. Each system runs exactly the floating-point operations
+    of :func:`run`.
+    """
+    n = state.shape[0]
+    for i in prange(n):
+        if active[i] != 0:
+            taken[i] = run(p[i], law[i], axial, torsion, state[i], surf[i], n_steps, ctrl[i], out[i], out_every, acc[i])
+        else:
+            taken[i] = 0

@@ -95,12 +95,13 @@ class DrillSystem:
         p[ig.P_KI] = ki
         p[ig.P_TMAX] = top.torque_limit
         p[ig.P_DPHI] = self.dphi
-        p[ig.P_NSURF] = self.surface_points
         p[ig.P_STOP_ON_BOUNCE] = 1.0 if cfg.numerics.on_bounce == "stop" else 0.0
         p[ig.P_TRACK_ENERGY] = 1.0 if track_energy else 0.0
         self.p = p
         self.law_arr = self.law.array()
-        self.arrays = (ax.mass, ax.k, ax.c, ax.drag, ax.force, to.mass, to.k, to.c, to.drag, to.force)
+        # the model as the kernels read it (rows ig.M_*), shared by copies of this system
+        self.axial_arr = ig.pack_chain(ax.mass, ax.k, ax.c, ax.drag, ax.force)
+        self.torsion_arr = ig.pack_chain(to.mass, to.k, to.c, to.drag, to.force)
         self.state = np.zeros(ig.state_size(self.na, self.nt))
         self.surface = np.zeros(self.surface_points)  # rock surface depth over one blade spacing [m]
         self.acc = ig.new_acc()
@@ -156,16 +157,12 @@ class DrillSystem:
         sc[ig.S_SURF_K] = k
         sc[ig.S_SURF_PENDING] = u_b + (k * self.dphi - phi_b) * slope
         sc[ig.S_W], sc[ig.S_TOB], sc[ig.S_DOC] = wob, st.tob, st.depth_of_cut
-        sc[ig.S_WF] = self.law.W_fs
         sc[ig.S_SP_OMEGA] = omega
         sc[ig.S_SP_HOOK] = st.hook_load
         sc[ig.S_T_LP] = st.surface_torque  # torque-feedback low-pass starts settled
         if self.cfg.top.mode == "top_drive":
             # integral state that delivers the steady torque with zero speed error
             sc[ig.S_PI_INT] = st.surface_torque / self.ki if self.ki > 0 else 0.0
-            sc[ig.S_TMOTOR] = st.surface_torque
-        else:
-            sc[ig.S_TMOTOR] = st.surface_torque
         ig.reset_acc(self.acc)
         return st
 
@@ -225,7 +222,8 @@ class DrillSystem:
             out_every = 0
         if reset_stats:
             ig.reset_acc(self.acc)
-        return ig.run(self.p, self.law_arr, *self.arrays, self.state, self.surface, int(n_steps), ctrl, out, int(out_every), self.acc)
+        return ig.run(self.p, self.law_arr, self.axial_arr, self.torsion_arr, self.state, self.surface, int(n_steps), ctrl, out, int(out_every),
+                      self.acc)
 
     # ------------------------------------------------------------------ energies
     def mechanical_energy(self) -> dict[str, float]:

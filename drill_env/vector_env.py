@@ -117,7 +117,8 @@ class DrillStringVectorEnv(VectorEnv):
         except (ValueError, TypeError):
             raise ValueError(bad_action_message(actions, (self.num_envs, 2), "actions")) from None
         ph = self.physics
-        K.env_step_batch(self._p, self._law, *ph.template.arrays, self._state, self._surf, self._acc, self._ctrl, self._es, ph.ep, a,
+        t = ph.template
+        K.env_step_batch(self._p, self._law, t.axial_arr, t.torsion_arr, self._state, self._surf, self._acc, self._ctrl, self._es, ph.ep, a,
                          self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
         codes = self._codes
         if (codes < 0).any():

@@ -221,7 +221,7 @@ class DrillStringEnv(gym.Env):
         self._ctrl = np.zeros(4)
         self._act = np.zeros(2)
         self._out = np.zeros((0, ig.N_CHANNELS))
-        self._args = (s.p, s.law_arr) + s.arrays
+        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
         self._renderer = Renderer(self, ph) if render_mode is not None else None
         self._needs_reset = True
 
@@ -230,7 +230,7 @@ class DrillStringEnv(gym.Env):
         super().reset(seed=seed)
         s = self.system
         info = self.physics.reset_system(s, self._es, self._obs, self._dbuf, self.np_random, options)
-        self._args = (s.p, s.law_arr) + s.arrays
+        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
         self._needs_reset = False
         self.physics.add_noise(self._obs, self.np_random)
         if self._renderer is not None:
@@ -297,4 +297,4 @@ class DrillStringEnv(gym.Env):
     def __setstate__(self, d):
         self.__dict__.update(d)
         s = self.system
-        self._args = (s.p, s.law_arr) + s.arrays
+        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)

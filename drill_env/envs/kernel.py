@@ -187,17 +187,20 @@ def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
 
 
 @njit(cache=True)
-def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
-    """One control interval. Returns 0 (running), 1 (the run stopped at a lift-off: only with
-    ``p[P_STOP_ON_BOUNCE] = 1``, ``terminate_on_bounce``) or -1 (non-finite action)."""
+def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+    """One control interval. The physics arrays ``p`` … ``surf`` are those of
+    :func:`drill_env.integrator.run`, ``ctrl`` its scratch set-point ramp and ``out`` its (empty)
+    sample array; ``es`` (``X_*``) the env state, ``ep`` (``E_*``) the env parameters. Returns 0
+    (running), 1 (the run stopped at a lift-off: only with ``p[P_STOP_ON_BOUNCE] = 1``,
+    ``terminate_on_bounce``) or -1 (non-finite action)."""
     a0 = action[0]
     a1 = action[1]
     if not (math.isfinite(a0) and math.isfinite(a1)):
         return -1
     a0 = _clip(a0, -1.0, 1.0)
     a1 = _clip(a1, -1.0, 1.0)
-    na = ma.size
-    nt = mt.size
+    na = axial.shape[1]
+    nt = torsion.shape[1]
     sp_om = es[X_SP_OM]
     sp_w = es[X_SP_W]
     om_lo = max(ep[E_OM_MIN], es[X_NOM_OM] - ep[E_BAND_OM])
@@ -221,7 +224,7 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf,
     ctrl[3] = weight - new_w
     ig.reset_acc(acc)
     n = int(ep[E_NSTEPS])
-    taken = ig._run_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, n, ctrl, out, 0, acc)
+    taken = ig.run(p, law, axial, torsion, state, surf, n, ctrl, out, 0, acc)
     stopped = taken < n
     es[X_SP_OM] = new_om
     es[X_SP_W] = new_w
@@ -234,7 +237,6 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf,
     _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, False)
     # ---- reward terms ----------------------------------------------------------------------
     steps = acc[ig.A_STEPS]
-    cdt = ep[E_CDT]
     nom = es[X_NOM_OM]
     if steps > 0.0:
         inv = 1.0 / steps
@@ -282,24 +284,23 @@ def _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf,
     metrics[8] = 1.0 if back > 0.0 else 0.0
     metrics[9] = off
     metrics[10] = back
-    _ = cdt
     return 1 if stopped else 0
 
 
 @njit(cache=True)
-def env_step(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+def env_step(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
     """One control interval of one environment (see :func:`_env_step_one`)."""
-    return _env_step_one(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+    return _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
 
 
 @njit(cache=True, parallel=True)
-def env_step_batch(p, law, ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
+def env_step_batch(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
     """One control interval of ``N`` environments in parallel (leading axis ``N`` on every
-    per-system array; ``ep`` and the model arrays are shared)."""
+    per-system array; ``ep``, ``out`` and the model chains ``axial``, ``torsion`` are shared)."""
     n = state.shape[0]
     for i in prange(n):
         codes[i] = _env_step_one(
-            p[i], law[i], ma, ka, ca, dra, fa, mt, kt, ct, drt, ft, state[i], surf[i], acc[i], ctrl[i], es[i], ep,
+            p[i], law[i], axial, torsion, state[i], surf[i], acc[i], ctrl[i], es[i], ep,
             action[i], obs[i], terms[i], metrics[i], dbuf[i], out,
         )
 
