@@ -250,38 +250,48 @@ def _damping_power(ca, dra, va, ct, drt, wt):
 
 
 @njit(cache=True, inline="always")
-def _top_boundary(p, sc, om_sp, t_surf, w_top, f_top, m_top, dt):
-    """End-of-step speed of the top node and the torque on it, ``(w_top_new, t_mot)``. Imposed: the
-    set-point, and the rig's reaction torque. Top drive (extra inertia ``p[P_J_TOP]``): PI on the
-    speed error (with ``p[P_DRIVE] = 1`` the command lowered by the high-passed surface torque,
-    low-pass state ``sc[S_T_LP]``), four-quadrant torque limit, the integral ``sc[S_PI_INT]``
-    frozen while saturated against the error (anti-windup)."""
-    if int(p[P_TOP_MODE]) == 0:
+def _top_params(p, m_rig):
+    """The top boundary's parameters as a tuple, read once per call: ``(imposed, feedback, kp, ki,
+    tmax, fb_gain, fb_tau, m_top)`` with ``m_top`` the top node's inertia plus the drive's. (A tuple,
+    not ``p`` itself: an array passed into the per-step helper costs a reference count per step.)"""
+    return (int(p[P_TOP_MODE]) == 0, int(p[P_DRIVE]) == 1, p[P_KP], p[P_KI], p[P_TMAX], p[P_FB_GAIN], p[P_FB_TAU],
+            m_rig + p[P_J_TOP])
+
+
+@njit(cache=True, inline="always")
+def _top_boundary(top, pi_int, t_lp, om_sp, t_surf, w_top, f_top, m_rig, dt):
+    """End-of-step speed of the top node and the torque on it, with the drive's two states:
+    ``(w_top_new, t_mot, pi_int, t_lp)``. ``top`` from :func:`_top_params`. Imposed: the set-point,
+    and the rig's reaction torque. Top drive: PI on the speed error (with torque feedback the
+    command lowered by the surface torque minus its low-pass ``t_lp``), four-quadrant torque
+    limit, the integral ``pi_int`` frozen while saturated against the error (anti-windup)."""
+    imposed, feedback, kp, ki, tmax, fb_gain, fb_tau, m_top = top
+    if imposed:
         w_new = om_sp
         # rig reaction torque on the top node (what the rig must apply to impose the speed)
-        t_mot = m_top * (w_new - w_top) / dt - f_top
-        return w_new, t_mot
-    if int(p[P_DRIVE]) == 1:
-        # torque feedback through the speed command (soft torque / Z-torque): lower the command by
-        # gain × high-passed surface torque (surface torque minus its low-pass)
-        sc[S_T_LP] += (dt / p[P_FB_TAU]) * (t_surf - sc[S_T_LP])
-        err = om_sp - p[P_FB_GAIN] * (t_surf - sc[S_T_LP]) - w_top
+        t_mot = m_rig * (w_new - w_top) / dt - f_top
     else:
-        err = om_sp - w_top
-    t_cmd = p[P_KP] * err + p[P_KI] * sc[S_PI_INT]
-    tmax = p[P_TMAX]
-    if t_cmd > tmax:
-        t_mot = tmax
-        if err < 0.0:
-            sc[S_PI_INT] += dt * err
-    elif t_cmd < -tmax:
-        t_mot = -tmax
-        if err > 0.0:
-            sc[S_PI_INT] += dt * err
-    else:
-        t_mot = t_cmd
-        sc[S_PI_INT] += dt * err
-    return w_top + dt * (f_top + t_mot) / (m_top + p[P_J_TOP]), t_mot
+        if feedback:
+            # torque feedback through the speed command (soft torque / Z-torque): lower the command
+            # by gain × high-passed surface torque (surface torque minus its low-pass)
+            t_lp += (dt / fb_tau) * (t_surf - t_lp)
+            err = om_sp - fb_gain * (t_surf - t_lp) - w_top
+        else:
+            err = om_sp - w_top
+        t_cmd = kp * err + ki * pi_int
+        if t_cmd > tmax:
+            t_mot = tmax
+            if err < 0.0:
+                pi_int += dt * err
+        elif t_cmd < -tmax:
+            t_mot = -tmax
+            if err > 0.0:
+                pi_int += dt * err
+        else:
+            t_mot = t_cmd
+            pi_int += dt * err
+        w_new = w_top + dt * (f_top + t_mot) / m_top
+    return w_new, t_mot, pi_int, t_lp
 
 
 @njit(cache=True, inline="always")
@@ -431,6 +441,7 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
     wt = state[2 * na + nt : 2 * na + 2 * nt]
     sc = state[2 * na + 2 * nt :]
     dphi = p[P_DPHI]
+    top = _top_params(p, mt[0])
     stop_on_bounce = p[P_STOP_ON_BOUNCE] > 0.0
     track = p[P_TRACK_ENERGY] > 0.0
     nb = law[0]
@@ -462,7 +473,7 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         _chain_forces(kt, ct, drt, ft, pt, wt, st, ft_loc)
         e_damp = _damping_power(ca, dra, va, ct, drt, wt) if track else 0.0
         t_surf = -st[0]  # surface (pipe) torque: the torque carried by the top element
-        w_top, t_mot = _top_boundary(p, sc, om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
+        w_top, t_mot, sc[S_PI_INT], sc[S_T_LP] = _top_boundary(top, sc[S_PI_INT], sc[S_T_LP], om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
         backward = wt[jb] < 0.0
         # free velocities (the top node's comes from the top boundary), then the bit law
         _kick(va, ia, fa_loc, 0)
