@@ -234,3 +234,32 @@ def test_static_deformation_matches_closed_form(paper):
     twist_b = st.tob * secs[1].length / (m.G * secs[1].polar_moment)
     assert st.phi[0] == 0.0
     assert st.phi[-1] == pytest.approx(-(twist_p + twist_b), rel=1e-12)
+
+
+# ------------------------------------------------------------------------------------------
+# kernel layouts
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("prefix, size", [("P_", "P_SIZE"), ("M_", "M_ROWS"), ("S_", "N_SCALARS"), ("A_", "N_ACC")])
+def test_kernel_index_constants_fill_their_layout(prefix, size):
+    from drill_env import integrator as ig
+
+    idx = sorted(v for k, v in vars(ig).items() if k.startswith(prefix) and k not in (size,) and isinstance(v, int))
+    assert idx == list(range(getattr(ig, size)))  # no gap, no two names for one slot
+
+
+@pytest.mark.parametrize("model", ["fe", "lumped"])
+def test_model_chains_are_packed_as_the_kernel_reads_them(paper, model):
+    from drill_env import integrator as ig
+    from drill_env.system import DrillSystem
+
+    s = DrillSystem(paper, model=model)
+    for arr, ch in ((s.axial_arr, s.model.axial), (s.torsion_arr, s.model.torsion)):
+        assert arr.shape == (ig.M_ROWS, ch.nodes) and arr.flags.c_contiguous
+        for row, values in ((ig.M_MASS, ch.mass), (ig.M_DRAG, ch.drag), (ig.M_FORCE, ch.force)):
+            np.testing.assert_array_equal(arr[row], values)
+        for row, values in ((ig.M_K, ch.k), (ig.M_C, ch.c)):
+            np.testing.assert_array_equal(arr[row, :-1], values)
+            assert arr[row, -1] == 0.0
+    ax = s.model.axial
+    with pytest.raises(ValueError, match="node values"):
+        ig.pack_chain(ax.mass, ax.k, ax.c, ax.drag, ax.force[:-1])

@@ -287,7 +287,7 @@ class Physics:
         es[K.X_NOM_OM] = omega
         es[K.X_NOM_W] = wob
         es[K.X_ROP_NOM] = st.rop
-        K.observe(s.p, s.state, s.na, s.nt, s.acc, es, self.ep, obs, dbuf)
+        K.observe(s.state, s.na, s.nt, s.acc, es, self.ep, obs, dbuf)
         return {
             "scenario": {k: float(draw[k]) for k in SCENARIO_KEYS},
             "warmup_time": float(warm_time),

@@ -114,7 +114,7 @@ def _clip(x, lo, hi):
 
 
 @njit(cache=True)
-def _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, fill):
+def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
     """Observation of the interval just simulated (``acc``); ``fill`` primes the telemetry buffer."""
     sc = state[2 * na + 2 * nt :]
     steps = acc[ig.A_STEPS]
@@ -234,7 +234,7 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     da1 = 0.5 * (a1 - es[X_PREV_A1])
     es[X_PREV_A0] = a0
     es[X_PREV_A1] = a1
-    _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, False)
+    _observe_one(state, na, nt, acc, es, ep, obs, dbuf, False)
     # ---- reward terms ----------------------------------------------------------------------
     steps = acc[ig.A_STEPS]
     nom = es[X_NOM_OM]
@@ -306,6 +306,6 @@ def env_step_batch(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, actio
 
 
 @njit(cache=True)
-def observe(p, state, na, nt, acc, es, ep, obs, dbuf):
+def observe(state, na, nt, acc, es, ep, obs, dbuf):
     """Observation after a reset (fills the telemetry buffer with the current downhole values)."""
-    _observe_one(p, state, na, nt, acc, es, ep, obs, dbuf, True)
+    _observe_one(state, na, nt, acc, es, ep, obs, dbuf, True)
