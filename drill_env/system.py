@@ -222,8 +222,8 @@ class DrillSystem:
             out_every = 0
         if reset_stats:
             ig.reset_acc(self.acc)
-        return ig.run(self.p, self.law_arr, self.axial_arr, self.torsion_arr, self.state, self.surface, int(n_steps), ctrl, out, int(out_every),
-                      self.acc)
+        return ig.run(self.p, self.law_arr, self.axial_arr, self.torsion_arr, self.state, self.surface, int(n_steps), ctrl, out,
+                      int(out_every), self.acc)
 
     # ------------------------------------------------------------------ energies
     def mechanical_energy(self) -> dict[str, float]:
