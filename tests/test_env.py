@@ -199,7 +199,6 @@ def test_run_batch_matches_run():
     from drill_env.envs.core import Physics
 
     ph = Physics(make_env_config(drive="z_torque"))
-    rng = np.random.default_rng(0)
     systems = [ph.new_system() for _ in range(2)]
     for s, w in zip(systems, (14e3, 15e3)):
         s.set_drive(*ph.drive_gains)
@@ -213,7 +212,6 @@ def test_run_batch_matches_run():
         s.advance(5000, 6.5, s.steady.hook_load, omega_sp_start=6.0, reset_stats=True)
         np.testing.assert_array_equal(S[i], s.state)
         np.testing.assert_array_equal(A[i], s.acc)
-    assert rng is not None
 
 
 def test_sb3_adapter_ppo_smoke():
@@ -317,3 +315,19 @@ def test_most_default_episodes_stick():
             if te or tr:
                 break
     assert stuck_eps >= 16, stuck_eps
+
+
+def test_soft_speed_drive_is_tuned_to_the_configured_string():
+    # the soft-speed frequency follows the simulated string (it was a hard-coded 0.448 Hz)
+    from drill_env.fem import natural_frequencies
+
+    for path, f_expected in (("configs/paper.yaml", 0.448), ("configs/long_string.yaml", 0.341)):
+        e = gym.make("DrillString-v0", drive="soft_speed", config=path).unwrapped
+        f_s = e.physics.soft_speed_frequency_hz
+        assert f_s == pytest.approx(f_expected, abs=5e-4)
+        held = e.physics.cfg.replace(top={"mode": "imposed"})
+        assert f_s == float(natural_frequencies(held)["torsional_hz"][0])
+        kp, ki, _, _ = e.physics.drive_gains
+        assert ki == pytest.approx(e.config.top_drive_inertia * (2 * np.pi * f_s) ** 2)
+    pinned = gym.make("DrillString-v0", drive="soft_speed", soft_speed_frequency_hz=0.5).unwrapped
+    assert pinned.physics.soft_speed_frequency_hz == 0.5

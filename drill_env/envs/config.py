@@ -72,7 +72,9 @@ class EnvConfig(BaseModel):
     stiff_ki: float | None = Field(None, ge=0, description="stiff PI integral gain [N m/rad] (None: 5 J_td)")
     torque_limit: float = Field(60e3, gt=0, description="four-quadrant motor torque limit [N m]")
     soft_speed_kp: float | None = Field(None, gt=0, description="soft-speed P gain [N m s/rad] (None: 2 ζ_p)")
-    soft_speed_frequency_hz: float = Field(0.448, gt=0, le=10, description="soft-speed tuning frequency f_s: ki = J_td (2π f_s)^2 [Hz]")
+    soft_speed_frequency_hz: float | None = Field(
+        None, gt=0, le=10,
+        description="soft-speed tuning frequency f_s: ki = J_td (2π f_s)^2 [Hz] (None: the configured string's first torsional frequency, top held)")
     soft_torque_gain: float | None = Field(None, gt=0, description="soft-torque feedback gain [rad/s per N m] (None: 0.5/ζ_p)")
     soft_torque_tau: float = Field(1.0, gt=0, le=1000, description="soft-torque high-pass time constant [s]")
     z_torque_gain: float | None = Field(None, gt=0, description="Z-torque feedback gain [rad/s per N m] (None: 1/ζ_p)")

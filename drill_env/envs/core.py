@@ -12,6 +12,7 @@ from gymnasium import spaces
 
 from .. import integrator as ig
 from ..config import ConfigError, DrillConfig, default_config, load_config
+from ..fem import natural_frequencies
 from ..system import DrillSystem
 from ..units import RPM
 from . import kernel as K
@@ -104,7 +105,11 @@ class Physics:
             self.drive_gains = (t.kp, t.ki, 0.0, 1.0)
         elif d == "soft_speed":
             kp = ecfg.soft_speed_kp if ecfg.soft_speed_kp is not None else 2.0 * self.zeta_p
-            self.drive_gains = (kp, J * (2 * math.pi * ecfg.soft_speed_frequency_hz) ** 2, 0.0, 1.0)
+            f_s = ecfg.soft_speed_frequency_hz
+            if f_s is None:  # tuned to the simulated string: its first torsional mode with the top held
+                f_s = float(natural_frequencies(cfg.replace(top={"mode": "imposed"}))["torsional_hz"][0])
+            self.soft_speed_frequency_hz = f_s
+            self.drive_gains = (kp, J * (2 * math.pi * f_s) ** 2, 0.0, 1.0)
         elif d == "soft_torque":
             g = ecfg.soft_torque_gain if ecfg.soft_torque_gain is not None else 0.5 / self.zeta_p
             self.drive_gains = (t.kp, t.ki, g, ecfg.soft_torque_tau)

@@ -156,7 +156,8 @@ class DrillStringEnv(gym.Env):
       14 500 N m/rad``, ``J_td = 2900 kg m²``, ±60 kN m (NORCE's open Simulator4nDOF defaults;
       ``ζ_p = J_p √(G ρ) ≈ 302 N m s/rad`` is the pipe's torsional impedance).
     * ``"soft_speed"``: SoftSpeed-type tuning (Kyllingstad & Nessjøen 2009): ``kp = 2 ζ_p``,
-      ``ki = J_td (2π f_s)²`` with ``f_s = 0.448 Hz`` (the drive's inertia cancels at the stick-slip
+      ``ki = J_td (2π f_s)²`` with ``f_s`` the configured string's first torsional frequency, top held
+      (0.448 Hz for the paper string; ``soft_speed_frequency_hz`` overrides it) (the drive's inertia cancels at the stick-slip
       frequency).
     * ``"soft_torque"``: torque feedback (Halsey, Kyllingstad & Kylling 1988): speed command lowered
       by ``0.5/ζ_p`` × the surface torque high-passed with a 1 s time constant.
