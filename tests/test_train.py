@@ -24,6 +24,8 @@ if str(ROOT) not in sys.path:
 import train  # noqa: E402
 
 from agents.sb3_policy import PolicyLoadError, load_policy  # noqa: E402
+from agents.training.config import check_env_kwargs  # noqa: E402
+from agents.training.zoo import resolve_torch_names  # noqa: E402
 
 LUMPED = "DrillStringLumped-v0"
 ENV_KW = {"max_episode_steps": 100, "warmup_max": 30.0}
@@ -292,8 +294,8 @@ def test_safe_parsing_of_zoo_strings():
     assert v == {"net_arch": {"pi": [64, 64], "vf": [32]}, "activation_fn": "nn.Tanh", "log_std_init": -1.5, "ortho_init": False}
     import torch
 
-    assert train._resolve_torch_names(v)["activation_fn"] is torch.nn.Tanh
-    assert train._resolve_torch_names(p("dict(optimizer_class=th.optim.AdamW)", "k"))["optimizer_class"] is torch.optim.AdamW
+    assert resolve_torch_names(v)["activation_fn"] is torch.nn.Tanh
+    assert resolve_torch_names(p("dict(optimizer_class=th.optim.AdamW)", "k"))["optimizer_class"] is torch.optim.AdamW
     assert train.parse_python_literal(train.to_zoo_string(v), "k") == v
     for evil in ("__import__('os').system('true')", "dict(a=open('x'))", "nn.Module.__subclasses__()", "lambda: 1", "os.system"):
         with pytest.raises(train.UsageError):
@@ -319,7 +321,7 @@ def test_shipped_configs_are_valid(path):
     for env_id, section in data.items():
         sec = train.validate_section(algo, section, f"{path.name}:{env_id}")
         assert sec["n_timesteps"] >= 1 and sec["n_envs"] >= 1 and sec["policy"] == "MlpPolicy"
-        train._check_env_kwargs(env_id, sec.get("env_kwargs") or {})
+        check_env_kwargs(env_id, sec.get("env_kwargs") or {})
 
 
 def test_rl_zoo3_trains_with_the_shipped_config(tmp_path):

@@ -1,0 +1,453 @@
+"""Training configuration: the rl-zoo3-layout YAML section, its typed validation, and the resolved run configuration.
+
+A YAML file holds one section per env id (or ``default``), each with the rl-zoo3 keys
+(``n_timesteps``, ``n_envs``, ``policy``, ``normalize``, ``policy_kwargs``, ``env_kwargs``) and the
+algorithm's constructor arguments. :func:`section_model` builds a pydantic model of such a section
+for PPO or SAC from the algorithm's signature (its annotations give the types; schedules, kwargs
+strings and ``normalize`` have their own parsers), so an unknown key, a reserved key or a value of
+the wrong type is refused with a message that names the key and, for unknown keys, the valid ones.
+:func:`resolve_config` merges the section with the command line into the resolved configuration
+(plain data, written as the run's ``config.yaml``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import functools
+import inspect
+import re
+import subprocess
+import sys
+import types
+import typing
+from pathlib import Path
+from typing import Annotated, Any
+
+import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, create_model
+
+from .zoo import UsageError, parse_python_literal, plain, to_zoo_string, torch_names_in
+
+__all__ = [
+    "ALGOS", "CHECKPOINT_PREFIX", "DEFAULT_ENV_ID", "DEFAULT_FINAL_EVAL_EPISODES", "EVAL_SEED", "FINAL_EVAL_SEED", "KWARGS_KEYS",
+    "NORMALIZE_KEYS", "NormalizeOptions", "REPO_ROOT", "RESERVED", "SCHEDULE_KEYS", "VEC_ENVS", "ZOO_KEYS", "algo_class",
+    "algo_hyperparameter_names", "build_schedule", "check_env_kwargs", "config_to_yaml", "default_config_path", "load_run_config",
+    "parse_normalize", "parse_schedule", "read_config_file", "resolve_config", "section_model", "validate_section", "versions",
+    "write_config", "zoo_section",
+]
+
+REPO_ROOT = Path(__file__).resolve().parents[2]  # configs/train/ and the git checkout
+ALGOS = ("ppo", "sac")
+VEC_ENVS = ("batched", "dummy", "subproc")
+DEFAULT_ENV_ID = "DrillString-v0"
+EVAL_SEED = 5_000  # EvalCallback scenarios (model selection): sub-env i is seeded EVAL_SEED + i
+FINAL_EVAL_SEED = 10_000  # final evaluation (test) scenarios, distinct from training and EvalCallback seeds
+DEFAULT_FINAL_EVAL_EPISODES = 20
+CHECKPOINT_PREFIX = "model"
+
+# rl-zoo3 keys that are not constructor arguments of the algorithm
+ZOO_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "policy_kwargs", "env_kwargs")
+# constructor arguments that the YAML may not set (the CLI sets them, or they take Python objects)
+RESERVED: dict[str, str | None] = {
+    "self": None,
+    "env": "the environment is built by train.py",
+    "_init_setup_model": "internal",
+    "tensorboard_log": "train.py logs to <out>/tb",
+    "verbose": "use --verbose",
+    "seed": "use --seed",
+    "device": "use --device",
+    "rollout_buffer_class": "Python classes are not supported in the YAML",
+    "replay_buffer_class": "Python classes are not supported in the YAML",
+    "action_noise": "Python objects are not supported in the YAML",
+}
+SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
+KWARGS_KEYS = ("policy_kwargs", "replay_buffer_kwargs", "rollout_buffer_kwargs")
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon")
+
+
+def algo_class(algo: str) -> type:
+    from stable_baselines3 import PPO, SAC
+
+    return {"ppo": PPO, "sac": SAC}[algo]
+
+
+def algo_hyperparameter_names(algo: str) -> list[str]:
+    """Constructor arguments of the algorithm that the YAML may set."""
+    params = inspect.signature(algo_class(algo).__init__).parameters
+    return [p for p in params if p not in RESERVED and p != "policy"]
+
+
+def default_config_path(algo: str) -> Path:
+    return REPO_ROOT / "configs" / "train" / f"{algo}.yaml"
+
+
+# ----------------------------------------------------------------------------------------------------
+# value parsers (the rl-zoo3 string forms)
+# ----------------------------------------------------------------------------------------------------
+class NormalizeOptions(BaseModel):
+    """``VecNormalize`` options of the ``normalize`` key (unset ones take VecNormalize's defaults)."""
+
+    model_config = ConfigDict(extra="forbid")
+    norm_obs: bool = True
+    norm_reward: bool = True
+    clip_obs: float | None = None
+    clip_reward: float | None = None
+    gamma: float | None = None
+    epsilon: float | None = None
+
+
+def parse_normalize(value: Any) -> dict[str, Any] | None:
+    """rl-zoo3 ``normalize``: bool, mapping or ``"dict(norm_obs=True, norm_reward=False)"``; None = off."""
+    if isinstance(value, str):
+        low = value.strip().lower()
+        value = low == "true" if low in ("true", "false") else parse_python_literal(value, "normalize")
+    if value is None or value is False:
+        return None
+    if value is True:
+        return {"norm_obs": True, "norm_reward": True}
+    if not isinstance(value, dict):
+        raise UsageError(f"normalize = {value!r} must be true/false or a mapping of {', '.join(NORMALIZE_KEYS)}")
+    bad = [k for k in value if k not in NORMALIZE_KEYS]
+    if bad:
+        raise UsageError(f"normalize: unknown key {bad[0]!r} (valid: {', '.join(NORMALIZE_KEYS)})")
+    try:
+        opts = NormalizeOptions.model_validate(value)
+    except ValidationError as exc:
+        raise UsageError(_message(exc, "normalize")) from None
+    return {k: v for k, v in opts.model_dump().items() if v is not None}
+
+
+def parse_schedule(key: str, value: Any) -> float | int | str:
+    """A number or the rl-zoo3 ``"lin_<start>"`` linear schedule (to 0 at the end of training)."""
+    if isinstance(value, bool):
+        raise UsageError(f"{key} = {value!r} must be a number or 'lin_<value>'")
+    if isinstance(value, (int, float)):
+        return value
+    if isinstance(value, str):
+        m = re.fullmatch(r"lin_([-+0-9.eE]+)", value.strip())
+        if m:
+            try:
+                float(m.group(1))
+                return value.strip()
+            except ValueError:
+                pass
+        try:
+            return float(value)
+        except ValueError:
+            pass
+    raise UsageError(f"{key} = {value!r} must be a number or 'lin_<value>' (linear schedule to 0)")
+
+
+def build_schedule(value: float | int | str) -> Any:
+    """The SB3 schedule of a parsed schedule value (``lin_<v>``: linear from v to 0; a negative number is passed through)."""
+    from stable_baselines3.common.utils import ConstantSchedule, LinearSchedule
+
+    if isinstance(value, str):
+        return LinearSchedule(float(value.split("_", 1)[1]), 0.0, 1.0)
+    if value < 0:  # e.g. clip_range_vf = -1 (disabled) is passed through
+        return value
+    return ConstantSchedule(float(value))
+
+
+def _positive_int(key: str) -> BeforeValidator:
+    def check(value: Any) -> int:
+        try:
+            iv = int(float(value))
+        except (TypeError, ValueError, OverflowError):
+            raise UsageError(f"{key} = {value!r} must be a positive integer") from None
+        if iv < 1 or iv != float(value) or isinstance(value, bool):
+            raise UsageError(f"{key} = {value!r} must be a positive integer")
+        return iv
+
+    return BeforeValidator(check)
+
+
+def _policy(value: Any) -> str:
+    if value not in ("MlpPolicy",):
+        raise UsageError(f"policy = {value!r} is not supported (valid: 'MlpPolicy'; the observation is a vector)")
+    return value
+
+
+def _normalize(value: Any) -> dict[str, Any] | bool:
+    out = parse_normalize(value)
+    return False if out is None else out
+
+
+def _mapping(key: str, what: str) -> BeforeValidator:
+    def check(value: Any) -> dict[str, Any]:
+        if isinstance(value, str):
+            value = parse_python_literal(value, key)
+        if value is None:
+            value = {}
+        if not isinstance(value, dict):
+            raise UsageError(f"{key} must be {what}")
+        return value if key == "env_kwargs" else torch_names_in(value)
+
+    return BeforeValidator(check)
+
+
+def _no_bool(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("a boolean is not a number")
+    return value
+
+
+_SIMPLE = (int, float, bool, str, type(None))
+
+
+def _field_type(annotation: Any) -> Any:
+    """The pydantic type of a constructor argument: its annotation when it is made of numbers, booleans,
+    strings, None and tuples of those (``train_freq: int | tuple[int, str]``), else Any."""
+    def simple(t: Any) -> bool:
+        if t in _SIMPLE:
+            return True
+        origin = typing.get_origin(t)
+        if origin in (typing.Union, types.UnionType, tuple):
+            return all(simple(a) for a in typing.get_args(t))
+        return False
+
+    if not simple(annotation):
+        return Any
+    if annotation in (int, float):
+        return Annotated[annotation, BeforeValidator(_no_bool)]
+    return annotation
+
+
+@functools.cache
+def section_model(algo: str) -> type[BaseModel]:
+    """The pydantic model of one YAML section for ``algo`` (every field optional; unknown keys refused)."""
+    params = inspect.signature(algo_class(algo).__init__).parameters
+    fields: dict[str, Any] = {
+        "n_timesteps": (Annotated[int, _positive_int("n_timesteps")], None),
+        "n_envs": (Annotated[int, _positive_int("n_envs")], None),
+        "policy": (Annotated[str, BeforeValidator(_policy)], None),
+        "normalize": (Annotated[Any, BeforeValidator(_normalize)], None),
+        "env_kwargs": (Annotated[dict[str, Any], _mapping("env_kwargs", "a mapping")], None),
+    }
+    for name in algo_hyperparameter_names(algo):
+        if name in fields:
+            continue
+        if name in SCHEDULE_KEYS:
+            typ: Any = Annotated[Any, BeforeValidator(functools.partial(parse_schedule, name))]
+        elif name in KWARGS_KEYS:
+            typ = Annotated[Any, _mapping(name, "a mapping or a 'dict(...)' string")]
+        else:
+            typ = _field_type(params[name].annotation)
+        fields[name] = (typ, None)
+    return create_model(f"{algo.upper()}Section", __config__=ConfigDict(extra="forbid"), **fields)
+
+
+def _message(exc: ValidationError, source: str, valid: list[str] | None = None, algo: str = "") -> str:
+    err = exc.errors(include_url=False)[0]
+    key = ".".join(map(str, err["loc"]))
+    if err["type"] == "extra_forbidden":
+        tail = f" for {algo}" if algo else ""
+        listed = f" (valid keys: {', '.join(valid)})" if valid else ""
+        return f"{source}: unknown key {key!r}{tail}{listed}"
+    cause = (err.get("ctx") or {}).get("error")
+    if isinstance(cause, UsageError):
+        return f"{source}: {cause}"
+    if cause is not None:
+        return f"{source}: {key} = {err['input']!r}: {cause}"
+    return f"{source}: {key} = {err['input']!r}: {err['msg']}"
+
+
+def validate_section(algo: str, section: dict[str, Any], source: str) -> dict[str, Any]:
+    """Check keys and values of one section (or of ``--hyperparams``) against :func:`section_model`;
+    returns the given keys, parsed (schedules, kwargs mappings with :class:`TorchName`, ``normalize``)."""
+    valid = list(ZOO_KEYS) + [k for k in algo_hyperparameter_names(algo) if k not in ZOO_KEYS]
+    for key in section:
+        if key in RESERVED and RESERVED[key] is not None:
+            raise UsageError(f"{source}: key {key!r} cannot be set in the config ({RESERVED[key]})")
+        if key not in valid:  # the first unknown key in the file's order
+            raise UsageError(f"{source}: unknown key {key!r} for {algo} (valid keys: {', '.join(valid)})")
+    try:
+        model = section_model(algo).model_validate(dict(section))
+    except ValidationError as exc:
+        raise UsageError(_message(exc, source, valid, algo)) from None
+    return {k: getattr(model, k) for k in section}
+
+
+def read_config_file(path: str | Path, env_id: str) -> dict[str, Any]:
+    """The section of ``env_id`` (or ``default``) of an rl-zoo3-layout YAML file."""
+    p = Path(path)
+    if not p.is_file():
+        raise UsageError(f"config file {str(path)!r} not found")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise UsageError(f"config file {str(path)!r} is not valid YAML: {exc}") from None
+    if not isinstance(data, dict) or not data:
+        raise UsageError(f"config file {str(path)!r} must map env ids to hyperparameter mappings (rl-zoo3 layout)")
+    if env_id in data:
+        section = data[env_id]
+    elif "default" in data:
+        section = data["default"]
+    else:
+        raise UsageError(f"config file {str(path)!r} has no section for {env_id!r} (sections: {', '.join(map(str, data))})")
+    if section is None:
+        section = {}
+    if not isinstance(section, dict):
+        raise UsageError(f"config file {str(path)!r}: section {env_id!r} must be a mapping")
+    return dict(section)
+
+
+def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
+    """The env id is registered and its options (plus ``max_episode_steps``) make a valid env configuration."""
+    import gymnasium as gym
+
+    import drill_env  # noqa: F401
+    from drill_env.envs.config import make_env_config
+
+    if env_id not in gym.registry:
+        ids = [k for k in gym.registry if k.startswith("DrillString")]
+        raise UsageError(f"--env-id {env_id!r} is not registered (drill-env ids: {', '.join(ids)})")
+    kw = dict(env_kwargs)
+    mes = kw.pop("max_episode_steps", None)
+    if mes is not None and (not isinstance(mes, int) or isinstance(mes, bool) or mes < 1):
+        raise UsageError(f"env_kwargs: max_episode_steps = {mes!r} must be a positive integer")
+    kw.pop("render_mode", None)
+    spec_kwargs = dict(gym.spec(env_id).kwargs)
+    spec_kwargs.update(kw)
+    try:
+        make_env_config(**spec_kwargs)
+    except Exception as exc:  # drill_env.ConfigError
+        raise UsageError(f"env_kwargs: {exc}") from None
+
+
+# ----------------------------------------------------------------------------------------------------
+# the resolved configuration (config.yaml) and its rl-zoo3 copy (hyperparams.yaml)
+# ----------------------------------------------------------------------------------------------------
+def _rel(p: Path) -> str:
+    try:
+        return str(p.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return str(p)
+
+
+def _round_to(x: int, n: int) -> int:
+    return max(n, int(round(x / n)) * n)
+
+
+def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
+    """YAML section + CLI overrides -> the resolved configuration (plain data, saved as config.yaml)."""
+    from drill_env.envs.core import observation_names
+
+    algo = args.algo
+    env_id = args.env_id or DEFAULT_ENV_ID
+    cfg_path = Path(args.config) if args.config else default_config_path(algo)
+    section = validate_section(algo, read_config_file(cfg_path, env_id), str(cfg_path))
+    if args.hyperparams:
+        section.update(validate_section(algo, args.hyperparams, "--hyperparams"))
+    env_kwargs = dict(section.pop("env_kwargs", {}) or {})
+    if args.env_kwargs:
+        env_kwargs.update(args.env_kwargs)
+    check_env_kwargs(env_id, env_kwargs)
+    total = args.total_timesteps or section.pop("n_timesteps", None)
+    section.pop("n_timesteps", None)
+    if total is None:
+        raise UsageError(f"no total timesteps: set n_timesteps in {cfg_path} or pass --total-timesteps")
+    n_envs = args.n_envs or section.pop("n_envs", None) or 1
+    section.pop("n_envs", None)
+    policy = section.pop("policy", "MlpPolicy")
+    normalize = section.pop("normalize", False)
+    if normalize and "gamma" in section and "gamma" not in normalize:
+        normalize = dict(normalize, gamma=section["gamma"])  # as rl-zoo3: reward normalisation uses the algorithm's gamma
+    policy_kwargs = section.pop("policy_kwargs", {}) or {}
+    eval_freq = args.eval_freq if args.eval_freq is not None else max(n_envs, _round_to(total // 40, n_envs))
+    ckpt_freq = args.checkpoint_freq if args.checkpoint_freq is not None else max(n_envs, _round_to(total // 20, n_envs))
+    return {
+        "algo": algo,
+        "env_id": env_id,
+        "env_kwargs": plain(env_kwargs),
+        # the observation layout the model learns on (a later env version may add entries)
+        "observation_names": observation_names(bool(env_kwargs.get("downhole", True))),
+        "seed": args.seed,
+        "total_timesteps": int(total),
+        "n_envs": int(n_envs),
+        "vec_env": args.vec_env,
+        "policy": policy,
+        "normalize": plain(normalize) if normalize else False,
+        "policy_kwargs": policy_kwargs,
+        "hyperparams": section,
+        "eval": {"freq": int(eval_freq), "episodes": args.eval_episodes, "seed": args.eval_seed},
+        "checkpoint_freq": int(ckpt_freq),
+        "final_eval": {"enabled": args.final_eval is not False,
+                       "episodes": args.final_eval_episodes if args.final_eval_episodes is not None else DEFAULT_FINAL_EVAL_EPISODES,
+                       "seed": args.final_eval_seed if args.final_eval_seed is not None else FINAL_EVAL_SEED},
+        "time_limit_min": args.time_limit,
+        "device": args.device,
+        "torch_threads": args.torch_threads,
+        "numba_threads": args.numba_threads,
+        "source_config": _rel(cfg_path),
+    }
+
+
+def _hyperparams_as_zoo(hyperparams: dict[str, Any]) -> dict[str, Any]:
+    return {k: to_zoo_string(v) if k in KWARGS_KEYS else plain(v) for k, v in hyperparams.items()}
+
+
+def zoo_section(resolved: dict[str, Any]) -> dict[str, Any]:
+    """The resolved configuration as one rl-zoo3 section (``hyperparams.yaml``)."""
+    sec: dict[str, Any] = {"n_timesteps": resolved["total_timesteps"], "n_envs": resolved["n_envs"], "policy": resolved["policy"]}
+    norm = resolved["normalize"]
+    sec["normalize"] = False if not norm else to_zoo_string({k: v for k, v in norm.items() if k != "gamma"})
+    if resolved.get("policy_kwargs"):
+        sec["policy_kwargs"] = to_zoo_string(resolved["policy_kwargs"])
+    if resolved.get("env_kwargs"):
+        sec["env_kwargs"] = plain(resolved["env_kwargs"])
+    sec.update(_hyperparams_as_zoo(resolved["hyperparams"]))
+    return sec
+
+
+def config_to_yaml(resolved: dict[str, Any]) -> str:
+    out = copy.deepcopy(resolved)
+    out["policy_kwargs"] = to_zoo_string(resolved["policy_kwargs"]) if resolved["policy_kwargs"] else {}
+    out["hyperparams"] = _hyperparams_as_zoo(resolved["hyperparams"])
+    return yaml.safe_dump(plain(out), sort_keys=False)
+
+
+def write_config(run_dir: Path, cfg: dict[str, Any]) -> None:
+    """``config.yaml`` (the resolved configuration) and ``hyperparams.yaml`` (its rl-zoo3 section)."""
+    (run_dir / "config.yaml").write_text(config_to_yaml(cfg))
+    zoo = {cfg["env_id"]: zoo_section(cfg)}
+    header = ("# Resolved hyperparameters of this run in the rl-zoo3 layout:\n"
+              f"#   python -m rl_zoo3.train --algo {cfg['algo']} --env {cfg['env_id']} --gym-packages drill_env "
+              f"--conf-file {run_dir / 'hyperparams.yaml'}\n")
+    (run_dir / "hyperparams.yaml").write_text(header + yaml.safe_dump(zoo, sort_keys=False))
+
+
+def load_run_config(run_dir: Path) -> dict[str, Any]:
+    """Read ``config.yaml`` of a run and parse its zoo strings back (for --resume)."""
+    p = run_dir / "config.yaml"
+    if not p.is_file():
+        raise UsageError(f"--resume {str(run_dir)!r}: no config.yaml in the run folder (not a train.py run?)")
+    cfg = yaml.safe_load(p.read_text())
+    cfg["hyperparams"] = validate_section(cfg["algo"], cfg.get("hyperparams") or {}, f"{p} (hyperparams)")
+    pk = cfg.get("policy_kwargs") or {}
+    cfg["policy_kwargs"] = torch_names_in(parse_python_literal(pk, "policy_kwargs") if isinstance(pk, str) else pk)
+    return cfg
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and of the libraries a run depends on, and the git commit of the checkout."""
+    import gymnasium
+    import numba
+    import numpy
+    import stable_baselines3
+    import torch
+
+    import drill_env
+
+    v = {"python": sys.version.split()[0], "numpy": numpy.__version__, "torch": torch.__version__,
+         "stable_baselines3": stable_baselines3.__version__, "gymnasium": gymnasium.__version__,
+         "numba": numba.__version__, "drill_env": drill_env.__version__}
+    try:
+        commit = subprocess.run(["git", "-C", str(REPO_ROOT), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        if commit.returncode == 0:
+            v["git_commit"] = commit.stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return v
+

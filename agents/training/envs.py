@@ -1,0 +1,63 @@
+"""Training and evaluation vector envs: the native batched adapter or SB3's ``DummyVecEnv`` /
+``SubprocVecEnv``, wrapped in ``VecMonitor`` and ``VecNormalize``."""
+
+from __future__ import annotations
+
+from functools import partial
+from typing import Any
+
+import gymnasium as gym
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
+
+__all__ = ["ReseedOnReset", "build_envs", "make_vec_env"]
+
+
+def _make_single(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
+    import drill_env  # noqa: F401  (registration in subprocess workers)
+
+    return gym.make(env_id, **env_kwargs)
+
+
+def make_vec_env(kind: str, env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]) -> VecEnv:
+    """Training / evaluation VecEnv (``batched`` native adapter, or SB3 ``dummy`` / ``subproc``), seeded."""
+    if kind == "batched":
+        from drill_env.sb3 import make_sb3_vec_env
+
+        return make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, **env_kwargs)
+    fns = [partial(_make_single, env_id, dict(env_kwargs)) for _ in range(n_envs)]
+    venv = DummyVecEnv(fns) if kind == "dummy" else SubprocVecEnv(fns)
+    venv.seed(seed)
+    return venv
+
+
+class ReseedOnReset(VecEnvWrapper):
+    """Re-seed at every ``reset()``: each evaluation replays the same held-out scenarios."""
+
+    def __init__(self, venv: VecEnv, seed: int):
+        super().__init__(venv)
+        self._eval_seed = seed
+
+    def reset(self) -> Any:
+        self.venv.seed(self._eval_seed)
+        return self.venv.reset()
+
+    def step_wait(self) -> Any:
+        return self.venv.step_wait()
+
+
+def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[VecEnv, VecEnv | None]:
+    """(training env, evaluation env or None), both VecMonitor + VecNormalize when configured."""
+    kw = cfg["env_kwargs"]
+    venv: VecEnv = VecMonitor(make_vec_env(cfg["vec_env"], cfg["env_id"], cfg["n_envs"], seed, kw))
+    norm = cfg["normalize"]
+    if norm:
+        venv = VecNormalize(venv, training=True, **norm)
+    ev: VecEnv | None = None
+    if eval_env and cfg["eval"]["freq"] > 0:
+        n_eval = max(1, min(cfg["eval"]["episodes"], 16))
+        base = make_vec_env(cfg["vec_env"], cfg["env_id"], n_eval, cfg["eval"]["seed"], kw)
+        ev = VecMonitor(ReseedOnReset(base, cfg["eval"]["seed"]))
+        if norm:
+            ev = VecNormalize(ev, training=False, norm_obs=norm.get("norm_obs", True), norm_reward=False,
+                              clip_obs=norm.get("clip_obs", 10.0), epsilon=norm.get("epsilon", 1e-8))
+    return venv, ev

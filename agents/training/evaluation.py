@@ -1,0 +1,121 @@
+"""Outputs of a run: the learning curve (``eval_curve.png``) and the final evaluation against the
+classical controllers (``evaluation.txt/.json/.csv/.png``), run in-process by :mod:`agents.evaluate`."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import json
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .config import FINAL_EVAL_SEED
+
+__all__ = ["AGENT_ONLY_ENV_KEYS", "final_evaluation", "plot_eval_curve"]
+
+# options that define how the agent acts (its drive, interval, time limit): the classical controllers
+# are evaluated on their own drive (the stiff one) at the default interval; every other option
+# (scenario ranges, physics, observations, reward weights) is shared so the scenarios are paired
+AGENT_ONLY_ENV_KEYS = ("max_episode_steps", "drive", "control_dt", "action_mode")
+
+
+def plot_eval_curve(run_dir: Path, title: str = "") -> Path | None:
+    """``eval_curve.png`` from ``evaluations.npz`` (mean ± std and min–max over the eval episodes)."""
+    import numpy as np
+
+    f = run_dir / "evaluations.npz"
+    if not f.is_file():
+        return None
+    d = np.load(f)
+    t, r = d["timesteps"], d["results"]
+    if len(t) == 0:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    mean, std = r.mean(axis=1), r.std(axis=1)
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    ax.fill_between(t, r.min(axis=1), r.max(axis=1), color="C0", alpha=0.12, label="min–max")
+    ax.fill_between(t, mean - std, mean + std, color="C0", alpha=0.25, label="± std")
+    ax.plot(t, mean, "o-", color="C0", ms=3, label=f"mean over {r.shape[1]} held-out scenarios")
+    i = int(np.argmax(mean))
+    ax.plot(t[i], mean[i], "*", color="C3", ms=12, label=f"best {mean[i]:.1f} at {t[i]:,} steps")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("episode return (deterministic)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    out = run_dir / "eval_curve.png"
+    fig.savefig(out)
+    plt.close(fig)
+    return out
+
+
+def _all_controllers(controllers: Any, env_kwargs: dict[str, Any]) -> list[str]:
+    """The classical controllers that ``--controllers all`` of ``python -m agents.evaluate`` picks for an env
+    (those whose observation set the env has and, on a compliant drive, those that do not act through the stiff one)."""
+    from drill_env.envs.config import make_env_config
+
+    ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
+    names = [k for k, c in controllers.CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
+    if ecfg.rig == "top_drive" and ecfg.drive != "stiff":
+        names = [k for k in names if not controllers.CONTROLLERS[k].needs_stiff_drive]
+    for name in names:
+        controllers.controller_class(name).check_env_config(ecfg)
+    return names
+
+
+def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_EVAL_SEED, controllers: str = "all",
+                     quiet: bool = False) -> dict[str, Any] | None:
+    """Evaluate the run's model against the classical controllers with :func:`agents.evaluate.evaluate` (in-process).
+
+    The model is the one :func:`agents.sb3_policy.load_policy` picks for the folder (``best_model.zip``
+    with its statistics), on the env it was trained on; the controllers (``all`` = every classical
+    controller the observations allow, or a comma-separated list) run on the run's env options less
+    ``AGENT_ONLY_ENV_KEYS``. Episodes are seeded ``seed, seed + 1, ...`` (held out from training and
+    from the EvalCallback, ``EVAL_SEED``). Writes ``evaluation.txt`` (the table), ``evaluation.json``,
+    ``evaluation.csv`` and ``evaluation.png`` in ``run_dir`` and prints the table; returns the
+    summary as written to the JSON, or None when ``agents.evaluate`` is not available or fails (with
+    a message; training results are kept either way).
+    """
+    run_dir = Path(run_dir)
+    try:
+        available = all(importlib.util.find_spec(m) is not None for m in ("agents.evaluate", "agents.controllers"))
+    except (ImportError, ValueError):
+        available = False
+    if not available:
+        print("train.py: final evaluation skipped: agents.evaluate is not available", file=sys.stderr)
+        return None
+    ev_mod = importlib.import_module("agents.evaluate")
+    cfg = yaml.safe_load((run_dir / "config.yaml").read_text())
+    ctrl_kwargs = {k: v for k, v in (cfg.get("env_kwargs") or {}).items() if k not in AGENT_ONLY_ENV_KEYS}
+    files = {ext: run_dir / f"evaluation.{ext}" for ext in ("json", "csv", "png", "txt")}
+    cmd = ["python", "-m", "agents.evaluate", "--controllers", controllers, "--model", str(run_dir), "--algo", cfg["algo"],
+           "--episodes", str(episodes), "--seed", str(seed), "--env-id", cfg["env_id"]]
+    cmd += ["--env-kwargs", json.dumps(ctrl_kwargs)] if ctrl_kwargs else []
+    if not quiet:
+        print("final evaluation (the same as:", shlex.join(cmd) + ")", flush=True)
+    try:
+        names = (_all_controllers(importlib.import_module("agents.controllers"), ctrl_kwargs) if controllers == "all"
+                 else [c.strip() for c in controllers.split(",") if c.strip()])
+        entries = [ev_mod.controller_entry(c, cfg["env_id"], ctrl_kwargs) for c in names]
+        entries.append(ev_mod.model_entry(str(run_dir), cfg["algo"]))
+        ev = ev_mod.evaluate(entries, episodes, seed, ev_mod.DEFAULT_SETTLE, progress=not quiet)
+        text = f"{ev_mod.describe_metrics(ev)}\n\n{ev_mod.format_table(ev)}\n"
+        files["txt"].write_text(text)
+        ev_mod.write_json(ev, files["json"])
+        ev_mod.write_csv(ev, files["csv"])
+        ev_mod.plot(ev, files["png"])
+    except Exception as exc:  # the training results are kept either way
+        print(f"train.py: final evaluation failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return None
+    if not quiet:
+        print(text, flush=True)
+    return json.loads(files["json"].read_text())
