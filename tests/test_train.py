@@ -325,7 +325,8 @@ def test_shipped_configs_are_valid(path):
 
 
 def test_rl_zoo3_trains_with_the_shipped_config(tmp_path):
-    pytest.importorskip("rl_zoo3")
+    import rl_zoo3  # noqa: F401  (in the test extra: a missing rl-zoo3 fails here, it is not skipped)
+
     r = run_cli("-m", "rl_zoo3.train", "--algo", "ppo", "--env", LUMPED, "--gym-packages", "drill_env", "-n", "256",
                 "--conf-file", str(ROOT / "configs" / "train" / "ppo.yaml"), "-f", str(tmp_path), "--seed", "0", "--device", "cpu",
                 "--eval-freq", "-1", "--env-kwargs", "max_episode_steps:100", "warmup_max:30.0",
@@ -371,3 +372,30 @@ def test_resume_restores_the_final_evaluation_settings(tmp_path, monkeypatch):
     assert calls[-1] == (3, 9)
     assert train.main(["--resume", str(on), "--total-timesteps", "1024", "--no-progress-bar", "--no-final-eval"]) == 0
     assert len(calls) == 3
+
+
+# ---------------------------------------------------------------------------------------------------- issue 11
+def test_section_model_types_the_known_keys():
+    sec = train.validate_section("sac", {"train_freq": [1, "episode"], "gamma": "0.98", "buffer_size": 1e4, "ent_coef": "auto"}, "t")
+    assert sec == {"train_freq": (1, "episode"), "gamma": 0.98, "buffer_size": 10_000, "ent_coef": "auto"}
+    assert type(sec["buffer_size"]) is int
+    for bad, words in (({"batch_size": "abc"}, ("t: batch_size = 'abc'", "integer")), ({"batch_size": True}, ("batch_size", "boolean")),
+                       ({"n_steps": 2.5}, ("n_steps = 2.5",)), ({"gamma": None}, ("gamma = None",)),
+                       ({"normalize": {"clip_obs": "x"}}, ("normalize", "clip_obs"))):
+        with pytest.raises(train.UsageError) as exc:
+            train.validate_section("ppo", bad, "t")
+        assert all(w in str(exc.value) for w in words), (str(exc.value), words)
+
+
+def test_final_evaluation_runs_in_process(tmp_path, monkeypatch):
+    out = tmp_path / "ppo"
+    assert train.main(tiny_args("ppo", out, 256, "--eval-freq", "0")) == 0
+
+    def no_subprocess(*a, **k):
+        raise AssertionError("the final evaluation started a subprocess")
+
+    monkeypatch.setattr(subprocess, "run", no_subprocess)
+    monkeypatch.setattr(subprocess, "Popen", no_subprocess)
+    res = train.final_evaluation(out, episodes=1, controllers="constant,z_torque", quiet=True)
+    assert res is not None and set(res) == {"constant", "z_torque", f"ppo:{out}"}
+    assert (out / "evaluation.txt").read_text().count("\n") > 3

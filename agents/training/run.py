@@ -142,6 +142,6 @@ def train(cfg: dict[str, Any], run_dir: Path, resume: bool = False, progress_bar
     venv.close()
     if eval_env is not None:
         eval_env.close()
-    print(f"{'stopped' if code else 'done'}: {model.num_timesteps:,} steps in {elapsed:.0f} s ({sps:,.0f} env steps/s); run folder {run_dir}",
-          flush=True)
+    print(f"{'stopped' if code else 'done'}: {model.num_timesteps:,} steps in {elapsed:.0f} s ({sps:,.0f} env steps/s); "
+          f"run folder {run_dir}", flush=True)
     return code

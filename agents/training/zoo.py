@@ -73,7 +73,7 @@ def parse_python_literal(text: str, key: str) -> Any:
         if isinstance(node, ast.Dict):
             if any(k is None for k in node.keys):
                 raise UsageError(f"{key}: '**' is not allowed in {text!r}")
-            return {ev(k): ev(v) for k, v in zip(node.keys, node.values)}
+            return {ev(k): ev(v) for k, v in zip(node.keys, node.values, strict=True)}
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict":
             if node.args or any(kw.arg is None for kw in node.keywords):
                 raise UsageError(f"{key}: only dict(name=value, ...) is allowed in {text!r}")
