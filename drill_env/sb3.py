@@ -30,18 +30,17 @@ class SB3VecEnv(VecEnv):
         self.venv = venv
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
         self._actions = None
-        self._seed = None
-        self._options: dict[str, Any] | None = None
 
     def reset(self):
-        obs, infos = self.venv.reset(seed=self._seed, options=self._options)
-        self._seed = None
+        """Reset every env with the seeds of :meth:`seed` and the options of :meth:`set_options`
+        (SB3's ``VecEnv`` API: both apply to this one reset, then are cleared)."""
+        seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
+        options = [o or None for o in self._options]
+        obs, infos = self.venv.reset(seed=seeds, options=None if not any(options) else options)
+        self._reset_seeds()
+        self._reset_options()
         self.reset_infos = self._split(infos, self.num_envs)
         return obs
-
-    def seed(self, seed: int | None = None):
-        self._seed = seed
-        return [None if seed is None else seed + i for i in range(self.num_envs)]
 
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions

@@ -73,12 +73,13 @@ class DrillStringVectorEnv(VectorEnv):
         self._out = np.zeros((0, ig.N_CHANNELS))
         self._elapsed = np.zeros(n, np.int64)
         self._rngs = [np.random.default_rng() for _ in range(n)]
-        self._np_random_seed = None
         self._needs_reset = True
 
     # ------------------------------------------------------------------ helpers
     @property
-    def np_random(self):
+    def sub_env_np_random(self) -> list[np.random.Generator]:
+        """The generators of the sub-environments (``i``-th seeded ``seed + i`` at a seeded reset):
+        every scenario draw and observation noise of sub-environment ``i`` comes from the ``i``-th."""
         return self._rngs
 
     def _reset_one(self, i: int, options):
@@ -89,8 +90,18 @@ class DrillStringVectorEnv(VectorEnv):
         return info
 
     # ------------------------------------------------------------------ gym API
-    def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
+    def reset(self, *, seed: int | list[int | None] | None = None,
+              options: dict[str, Any] | list[dict[str, Any] | None] | None = None):
+        """Reset every sub-environment. ``seed``: an int (sub-environment ``i`` gets ``seed + i``) or
+        one per sub-environment; it also seeds the batch's own :attr:`np_random` (as Gymnasium's
+        vector envs do). ``options``: one dict for all, or one dict (or None) per sub-environment."""
         n = self.num_envs
+        if isinstance(options, (list, tuple)):
+            if len(options) != n:
+                raise ValueError(f"options list has {len(options)} entries, expected num_envs = {n}")
+            per_env = list(options)
+        else:
+            per_env = [options] * n
         if seed is None:
             seeds = [None] * n
         elif isinstance(seed, (int, np.integer)):
@@ -103,9 +114,11 @@ class DrillStringVectorEnv(VectorEnv):
             for i, sd in enumerate(seeds):
                 if sd is not None or self._needs_reset:
                     self._rngs[i], _ = seeding.np_random(sd)
+        if seed is not None:
+            self._np_random, self._np_random_seed = seeding.np_random(seeds[0] if seeds[0] is not None else None)
         infos: dict[str, Any] = {}
         for i in range(n):
-            infos = self._add_info(infos, self._reset_one(i, options), i)
+            infos = self._add_info(infos, self._reset_one(i, per_env[i] or None), i)
         self._needs_reset = False
         return self._obs.copy(), infos
 

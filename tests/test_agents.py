@@ -60,7 +60,7 @@ def test_full_episode_and_deterministic(env, surface_env, name):
     e = env if name in DOWNHOLE else surface_env
     ctrl = make_controller(name, e)
     a1, n, term = rollout(e, ctrl, seed=3)
-    assert term or n == 3000  # a full episode (or a bit bounce, which ends it)
+    assert n == 3000 and not term  # a full episode: the bit drills on through bounces
     a2, _, _ = rollout(e, make_controller(name, e), seed=3)
     np.testing.assert_array_equal(a1, a2)  # same seed, fresh controller: the same actions
     a3, _, _ = rollout(e, ctrl, seed=3)  # the same controller after reset()
@@ -70,7 +70,7 @@ def test_full_episode_and_deterministic(env, surface_env, name):
 @pytest.mark.parametrize("name", SURFACE_ONLY)
 def test_surface_controllers_run_with_downhole_obs_too(env, name):
     _, n, term = rollout(env, make_controller(name, env), seed=1, steps=300)
-    assert n == 300 or term
+    assert n == 300 and not term
 
 
 def test_torque_controllers_act_and_constant_holds(env):
@@ -117,7 +117,7 @@ def test_increment_mode_and_imposed_rig_run():
     assert np.all(a == 0.0)
     for name in ("z_torque", "soft_speed", "driller"):
         _, n, term = rollout(e, make_controller(name, e), seed=0, steps=300)
-        assert n == 300 or term
+        assert n == 300 and not term
     e = gym.make("DrillString-v0", rig="imposed")
     for name in ("z_torque", "soft_speed", "soft_torque"):
         a, n, term = rollout(e, make_controller(name, e), seed=0, steps=300)
@@ -128,7 +128,7 @@ def test_lumped_env_runs():
     e = gym.make("DrillStringLumped-v0")
     for name in CONTROLLERS:
         _, n, term = rollout(e, make_controller(name, e), seed=0, steps=500)
-        assert n == 500 or term
+        assert n == 500 and not term
 
 
 # ------------------------------------------------------------------------------------ errors

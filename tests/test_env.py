@@ -331,3 +331,37 @@ def test_soft_speed_drive_is_tuned_to_the_configured_string():
         assert ki == pytest.approx(e.config.top_drive_inertia * (2 * np.pi * f_s) ** 2)
     pinned = gym.make("DrillString-v0", drive="soft_speed", soft_speed_frequency_hz=0.5).unwrapped
     assert pinned.physics.soft_speed_frequency_hz == 0.5
+
+
+def test_vector_env_np_random_and_sb3_seed_and_options_follow_their_apis():
+    from drill_env.sb3 import make_sb3_vec_env
+    from drill_env.vector_env import DrillStringVectorEnv
+
+    v = DrillStringVectorEnv(num_envs=2, model="lumped", warmup=False)
+    v.reset(seed=7)
+    assert isinstance(v.np_random, np.random.Generator) and v.np_random_seed == 7  # Gymnasium's VectorEnv API
+    assert len(v.sub_env_np_random) == 2
+    a = v.np_random.random()
+    v.reset(seed=7)
+    assert v.np_random.random() == a
+    # per-sub-env options
+    _, info = v.reset(seed=0, options=[{"rpm": 50.0}, {"rpm": 60.0}])
+    assert info["scenario"]["rpm"].tolist() == [50.0, 60.0]
+    with pytest.raises(ValueError, match="options list"):
+        v.reset(options=[{}])
+    # SB3: seed() and set_options() apply to the next reset only, options per env
+    venv = make_sb3_vec_env("DrillStringLumped-v0", 2, seed=None, warmup=False)
+    venv.seed(3)
+    venv.set_options([{"rpm": 45.0}, {"rpm": 65.0}])
+    venv.reset()
+    assert [venv.reset_infos[i]["scenario"]["rpm"] for i in range(2)] == [45.0, 65.0]
+    venv.set_options({"rpm": 55.0})  # one dict for all envs
+    venv.reset()
+    assert [venv.reset_infos[i]["scenario"]["rpm"] for i in range(2)] == [55.0, 55.0]
+    venv.reset()  # options were for one reset only: the rpm is drawn again
+    assert all(venv.reset_infos[i]["scenario"]["rpm"] not in (45.0, 55.0, 65.0) for i in range(2))
+    # the same seed gives the same first observation
+    venv.seed(3)
+    o1 = venv.reset()
+    venv.seed(3)
+    assert np.array_equal(venv.reset(), o1)
