@@ -44,10 +44,10 @@ import os
 # passive OpenMP waits for numba and torch, set before either loads (see agents/training/__init__.py)
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
+import argparse
+import sys
 
-from agents.training import (  # noqa: E402,F401  (the names of the former train.py module stay importable from it)
+from agents.training import (  # noqa: F401  (the names of the former train.py module stay importable from it)
     ALGOS,
     DEFAULT_ENV_ID,
     DEFAULT_FINAL_EVAL_EPISODES,
@@ -64,7 +64,7 @@ from agents.training import (  # noqa: E402,F401  (the names of the former train
     train,
     validate_section,
 )
-from agents.training.cli import hyperparam, json_mapping, new_run, nonneg_int, positive_float, positive_int, resume_run  # noqa: E402
+from agents.training.cli import hyperparam, json_mapping, new_run, nonneg_int, positive_float, positive_int, resume_run
 
 
 def build_parser() -> argparse.ArgumentParser:

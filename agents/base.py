@@ -107,7 +107,7 @@ class Tuning:
 
     # ---- construction -----------------------------------------------------------------------
     @classmethod
-    def from_env(cls, env: Any) -> "Tuning":
+    def from_env(cls, env: Any) -> Tuning:
         """From a ``DrillString-v0`` / ``DrillStringLumped-v0`` env (wrapped or not) or its batched env."""
         base = getattr(env, "unwrapped", env)
         physics = getattr(base, "physics", None)
@@ -116,12 +116,12 @@ class Tuning:
         return cls.from_physics(physics)
 
     @classmethod
-    def from_env_kwargs(cls, **env_kwargs: Any) -> "Tuning":
+    def from_env_kwargs(cls, **env_kwargs: Any) -> Tuning:
         """From environment keywords (those of ``gym.make("DrillString-v0", **env_kwargs)``)."""
         return cls.from_physics(_core.Physics(make_env_config(**env_kwargs)))
 
     @classmethod
-    def from_physics(cls, ph: "_core.Physics") -> "Tuning":
+    def from_physics(cls, ph: _core.Physics) -> Tuning:
         ecfg, cfg = ph.ecfg, ph.cfg
         d = ph.constants  # drill_env.constants.DerivedConstants of the configuration
         fixed = cfg.replace(top={"mode": "imposed"})
@@ -161,7 +161,7 @@ class Tuning:
             obs_names=tuple(ph.obs_names()),
         )
 
-    def with_overrides(self, **kw: Any) -> "Tuning":
+    def with_overrides(self, **kw: Any) -> Tuning:
         return dataclasses.replace(self, **kw)
 
 

@@ -116,8 +116,8 @@ def _read_yaml(p: Path) -> dict[str, Any]:
 
     _Loader.add_constructor("tag:yaml.org,2002:python/object/apply:collections.OrderedDict", _ordered)
     try:
-        d = yaml.load(p.read_text(), Loader=_Loader)  # noqa: S506  (SafeLoader subclass)
-    except Exception as exc:  # noqa: BLE001
+        d = yaml.load(p.read_text(), Loader=_Loader)
+    except Exception as exc:
         raise PolicyLoadError(f"cannot read {p}: {exc}") from None
     return d if isinstance(d, dict) else {}
 
@@ -206,7 +206,7 @@ def _load_stats(p: Path) -> dict[str, Any]:
     try:
         with open(p, "rb") as f:
             vn = pickle.load(f)
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         raise PolicyLoadError(f"{p}: cannot read the VecNormalize statistics ({exc})") from None
     rms = getattr(vn, "obs_rms", None)
     if rms is None or not hasattr(rms, "mean"):
@@ -245,7 +245,7 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
     custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
     try:
         model = cls.load(str(zp), device=device, custom_objects=custom)
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         raise PolicyLoadError(f"{zp}: cannot load as {algo.upper()} ({type(exc).__name__}: {exc})") from None
     env_id = cfg.get("env_id") or "DrillString-v0"
     env_kwargs = dict(cfg.get("env_kwargs") or {})

@@ -19,7 +19,8 @@ drive running that loop itself at every 2 ms step, constant set-points).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
+from collections.abc import Mapping
 
 import numpy as np
 

@@ -16,12 +16,12 @@ import time
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from drill_env import integrator as ig  # noqa: E402
-from drill_env.config import default_config  # noqa: E402
-from drill_env.simulate import DEFAULT_PERTURBATION  # noqa: E402
-from drill_env.system import DrillSystem, rpm_to_rad  # noqa: E402
+from drill_env import integrator as ig
+from drill_env.config import default_config
+from drill_env.simulate import DEFAULT_PERTURBATION
+from drill_env.system import DrillSystem, rpm_to_rad
 
 
 def real_time_factor(model: str, duration: float, repeat: int, dt: float | None, sample: bool) -> tuple[float, float]:

@@ -1,4 +1,4 @@
-# The paper case: Germay, Denoël & Detournay (2009), section 5.1 (MODEL.md section 2).
+# The paper case: Germay, Denoël & Detournay (2009), section 5.1 (docs/MODEL.md section 4).
 # SI units unless a name says otherwise. Keys left out keep these values.
 model: fe                      # fe (finite elements) | lumped (2-DOF RGD model)
 string:

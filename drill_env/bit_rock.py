@@ -1,4 +1,4 @@
-"""The Richard–Germay–Detournay bit–rock interface law, in one place (MODEL.md section 4).
+"""The Richard–Germay–Detournay bit–rock interface law, in one place (docs/MODEL.md sections 2 and 3).
 
 Forces on an ``n``-bladed drag bit of radius ``a`` drilling rock of intrinsic specific energy ``ε``:
 
@@ -99,7 +99,7 @@ class BitRockLaw:
         self.T_fs = self.friction_arm * self.W_fs
 
     @classmethod
-    def from_config(cls, cfg) -> "BitRockLaw":
+    def from_config(cls, cfg) -> BitRockLaw:
         b, r = cfg.bit, cfg.rock
         return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_axial)
 
@@ -107,7 +107,7 @@ class BitRockLaw:
         held = 1.0 if self.backward_axial == "held" else 0.0
         return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm, held])
 
-    # steady drilling (MODEL.md section 3)
+    # steady drilling (docs/MODEL.md section 4)
     def depth_of_cut(self, wob: float) -> float:
         """``d_0 = (W_0 − W_fs)/(a ζ ε)`` [m per revolution]."""
         return (wob - self.W_fs) / self.K_w

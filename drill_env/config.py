@@ -16,7 +16,8 @@ import math
 import types
 import typing
 from pathlib import Path
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
+from collections.abc import Mapping
 
 import numpy as np
 import yaml
@@ -88,7 +89,7 @@ class SectionConfig(_Frozen):
     elements: int = Field(ge=1, le=10_000, description="number of linear finite elements")
 
     @model_validator(mode="after")
-    def _radii(self) -> "SectionConfig":
+    def _radii(self) -> SectionConfig:
         if self.r_inner >= self.r_outer:
             raise ValueError(
                 f"r_inner = {self.r_inner} m must be smaller than r_outer = {self.r_outer} m "
@@ -223,7 +224,7 @@ class DrillConfig(_Frozen):
     operation: OperationConfig = OperationConfig()
 
     @model_validator(mode="after")
-    def _physics(self) -> "DrillConfig":
+    def _physics(self) -> DrillConfig:
         if self.operation.mud_density >= self.material.rho:
             raise ValueError(
                 f"operation.mud_density = {self.operation.mud_density} kg/m^3 must be below the "
@@ -272,7 +273,7 @@ class DrillConfig(_Frozen):
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.to_dict(), sort_keys=False)
 
-    def replace(self, **overrides: Any) -> "DrillConfig":
+    def replace(self, **overrides: Any) -> DrillConfig:
         """A new validated configuration with nested overrides (``numerics={"dt": 1e-3}`` or
         ``**{"numerics.dt": 1e-3}``)."""
         return make_config(self.to_dict(), **overrides)
@@ -399,7 +400,7 @@ def make_config(base: Mapping[str, Any] | DrillConfig | None = None, **overrides
 
 @functools.lru_cache(maxsize=1)
 def default_config() -> DrillConfig:
-    """The paper case of MODEL.md section 2 (identical to ``configs/paper.yaml``; immutable)."""
+    """The paper case of docs/MODEL.md section 4 (identical to ``configs/paper.yaml``; immutable)."""
     return DrillConfig()
 
 

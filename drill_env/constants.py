@@ -1,4 +1,4 @@
-"""The derived physical constants of a configuration, in one place (docs/MODEL.md section 2).
+"""The derived physical constants of a configuration, in one place (docs/MODEL.md section 4).
 
 :class:`DerivedConstants` (``derived_constants(cfg)``) is the one object the finite-element
 assembly (the lumped model), the steady state, the top drive's default gains, the environment and
@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any
+from collections.abc import Iterator
 
 if TYPE_CHECKING:  # types only: the configuration imports this module
     from .config import DrillConfig
@@ -84,7 +85,7 @@ class DerivedConstants:
     beta: float  # μ γ ζ [-]
     d_star: float  # depth-of-cut scale 2 C_p / (ε a²) [m]
     W_star: float  # weight scale ζ ε a d_* [N]
-    lam: float  # W_fs / W_* [-] (MODEL.md's λ)
+    lam: float  # W_fs / W_* [-] (docs/MODEL.md's λ)
     n: float  # number of blades
     zeta_p: float  # drill-pipe torsional impedance J_p √(G ρ) [N m s/rad]
     c_torsion: float  # torsional wave speed √(G/ρ) [m/s]
@@ -92,7 +93,7 @@ class DerivedConstants:
     string_weight: float  # buoyed weight of the whole string [N]
 
     _ALIASES = {"lambda": "lam", "impedance_pipe": "zeta_p"}
-    # the keys of the dictionary view (the names of docs/MODEL.md section 2)
+    # the keys of the dictionary view (the names of docs/MODEL.md section 4)
     _KEYS = ("A_p", "A_b", "J_p", "J_b", "C_p", "C_b", "I_b", "I_p", "M_b", "M_p", "t_star", "psi", "psi_u", "psi_phi",
              "W_fs", "T_fs", "beta", "d_star", "W_star", "lambda", "n", "impedance_pipe")
 
@@ -114,11 +115,11 @@ class DerivedConstants:
         return self._KEYS
 
     def as_dict(self) -> dict[str, float]:
-        """The dictionary of earlier versions (MODEL.md names)."""
+        """The dictionary of earlier versions (docs/MODEL.md names)."""
         return {k: self[k] for k in self._KEYS}
 
     @classmethod
-    def from_config(cls, cfg: "DrillConfig") -> "DerivedConstants":
+    def from_config(cls, cfg: DrillConfig) -> DerivedConstants:
         m = cfg.material
         pipe, bha = cfg.string.sections[0], cfg.string.sections[-1]
         a, ell, n = cfg.bit.radius, cfg.bit.wear_flat_length, cfg.bit.blades
@@ -161,10 +162,10 @@ class DerivedConstants:
             string_weight=cfg.string_weight,
         )
 
-    def replace(self, **kw: Any) -> "DerivedConstants":
+    def replace(self, **kw: Any) -> DerivedConstants:
         return dataclasses.replace(self, **kw)
 
 
-def derived_constants(cfg: "DrillConfig") -> DerivedConstants:
+def derived_constants(cfg: DrillConfig) -> DerivedConstants:
     """The :class:`DerivedConstants` of a configuration."""
     return DerivedConstants.from_config(cfg)

@@ -1,6 +1,6 @@
 """Finite-element drillstring: mesh, assembly, static deformation, modal analysis.
 
-Linear two-node elements for the axial and the torsional wave equations (MODEL.md section 5):
+Linear two-node elements for the axial and the torsional wave equations (docs/MODEL.md section 5):
 element mass ``ρ S h/6 [[2, 1], [1, 2]]`` (consistent) or its row-sum lumped form
 ``ρ S h/2 diag(1, 1)``, element stiffness ``(E or G) S/h [[1, −1], [−1, 1]]`` and Rayleigh damping
 ``D = α M + β K``. The time integrator (explicit, :mod:`drill_env.integrator`) uses the lumped
@@ -253,7 +253,7 @@ def critical_time_step(cfg: DrillConfig, kind: str | None = None) -> float:
 # ---------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class SteadyState:
-    """Steady drilling at constant controls (MODEL.md section 3): static deformation plus a rigid
+    """Steady drilling at constant controls (docs/MODEL.md section 4): static deformation plus a rigid
     motion at ``V0``, ``Omega0``. Displacements are relative to the bit (``U(L) = Φ_top = 0``)."""
 
     wob: float  # W_0 [N]

@@ -32,7 +32,8 @@ Definitions and their edge cases (each pinned in ``tests/test_metrics.py``):
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
 from numba import njit

@@ -46,12 +46,13 @@ def continuum_frequencies(cfg: DrillConfig, which: str, count: int) -> np.ndarra
     Axial: free at the rig (hook load is a force) and at the bit. Torsion: fixed at the rig
     (imposed rotation), free at the bit.
     """
-    if which == "axial":
-        f = lambda w: _transfer(cfg, "axial", w)[1, 0]  # start (u=1, N=0), need N(L) = 0
-    elif which == "torsional":
-        f = lambda w: _transfer(cfg, "torsional", w)[1, 1]  # start (φ=0, T=1), need T(L) = 0
-    else:
+    if which not in ("axial", "torsional"):
         raise ValueError(f"which = {which!r} (valid: 'axial', 'torsional')")
+    # axial: start (u=1, N=0), need N(L) = 0; torsional: start (φ=0, T=1), need T(L) = 0
+    col = 0 if which == "axial" else 1
+
+    def f(w: float) -> float:
+        return _transfer(cfg, which, w)[1, col]
     m = cfg.material
     c = math.sqrt((m.E if which == "axial" else m.G) / m.rho)
     # spacing of roots is at least ~ π c / (2 L) · (impedance ratios); scan finely

@@ -13,7 +13,8 @@ stable_baselines3 is imported only here, so the core package does not require it
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv

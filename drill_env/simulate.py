@@ -119,7 +119,7 @@ class SimulationResult:
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> "SimulationResult":
+    def load(cls, path: str | Path) -> SimulationResult:
         with np.load(path, allow_pickle=False) as z:
             series = {k: z[k] for k in UNITS if k in z}
             summary = json.loads(str(z["summary"])) if "summary" in z else {}

@@ -4,9 +4,9 @@ import tempfile
 # numba's on-disk cache must be writable (a read-only site-packages would make cache=True fail)
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "drill_env_numba_cache"))
 
-import pytest  # noqa: E402
+import pytest
 
-from drill_env.config import default_config  # noqa: E402
+from drill_env.config import default_config
 
 
 @pytest.fixture(scope="session")

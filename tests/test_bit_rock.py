@@ -1,4 +1,4 @@
-"""The bit–rock law, regime by regime, against hand-computed numbers (MODEL.md section 4)."""
+"""The bit–rock law, regime by regime, against hand-computed numbers (docs/MODEL.md section 2)."""
 
 import math
 
@@ -23,7 +23,7 @@ def test_constants(law):
 
 
 def test_steady_drilling_formulas(law):
-    # MODEL.md section 3: W_0 = 15 kN, 120 rpm -> d_0 = 1.86 mm/rev, T_0 = 902 N m, V_0 = 13.4 m/h
+    # docs/MODEL.md section 4: W_0 = 15 kN, 120 rpm -> d_0 = 1.86 mm/rev, T_0 = 902 N m, V_0 = 13.4 m/h
     w = 120 * 2 * math.pi / 60
     assert law.depth_of_cut(15e3) == pytest.approx(1.858e-3, abs=5e-7)
     assert law.torque(15e3) == pytest.approx(902.1, abs=0.1)

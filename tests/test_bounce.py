@@ -265,7 +265,7 @@ def test_env_drills_on_through_bounce_and_prices_it():
     kw = dict(drive="z_torque", wob_kn_range=(16.0, 16.5))  # near the bouncing limit, Z-torque drive
     env = gym.make("DrillString-v0", w_off_bottom=3.0, **kw)
     env.reset(seed=0)
-    off, rew_off, n = 0.0, 0.0, 0
+    off, n = 0.0, 0
     for _ in range(3000):
         obs, r, term, trunc, info = env.step([0.0, 0.0])
         assert not term

@@ -1,4 +1,4 @@
-"""Configuration: derived constants of MODEL.md section 2, YAML round trip, clear errors."""
+"""Configuration: derived constants of docs/MODEL.md section 4, YAML round trip, clear errors."""
 
 import math
 from pathlib import Path
@@ -10,7 +10,7 @@ from drill_env.fem import derived_constants
 
 ROOT = Path(__file__).resolve().parents[1]
 
-# MODEL.md section 2, "Derived (computed independently from the table)"
+# docs/MODEL.md section 4, "Derived (computed independently from the table)"
 EXPECTED = {
     "A_p": (3.507e-3, 4),
     "A_b": (1.567e-2, 4),
@@ -22,7 +22,7 @@ EXPECTED = {
     "M_b": (25075.0, 5),
     "M_p": (28054.0, 5),
     "C_b": (19985.0, 5),
-    "t_star": (2.205, 4),  # MODEL.md prints 2.20: 2π√(346.6/2814.3) = 2.2051, truncated there
+    "t_star": (2.205, 4),  # the paper prints 2.20: 2π√(346.6/2814.3) = 2.2051, truncated there
     "psi": (13.7, 3),
     "psi_u": (1.49, 3),
     "psi_phi": (0.28, 2),
@@ -38,9 +38,9 @@ EXPECTED = {
 def test_derived_constants_match_model_md(paper, name):
     value, digits = EXPECTED[name]
     got = derived_constants(paper)[name]
-    # MODEL.md quotes `digits` significant figures: agree to half a unit in the last one
+    # docs/MODEL.md quotes `digits` significant figures: agree to half a unit in the last one
     tol = 0.5 * 10 ** (math.floor(math.log10(abs(value))) - digits + 1)
-    assert abs(got - value) <= tol * 1.0001, f"{name}: {got} vs MODEL.md {value}"
+    assert abs(got - value) <= tol * 1.0001, f"{name}: {got} vs docs/MODEL.md {value}"
 
 
 def test_paper_yaml_is_the_default(paper):

@@ -203,10 +203,14 @@ def test_run_batch_matches_run():
     for s, w in zip(systems, (14e3, 15e3)):
         s.set_drive(*ph.drive_gains)
         s.reset_steady(w, 6.0, 0.5)
-    P = np.stack([s.p for s in systems]); L = np.stack([s.law_arr for s in systems])
-    S = np.stack([s.state for s in systems]); H = np.stack([s.surface for s in systems])
-    A = np.stack([ig.new_acc() for _ in systems]); C = np.stack([[6.0, 6.5, s.steady.hook_load, s.steady.hook_load] for s in systems])
-    out = np.zeros((2, 0, ig.N_CHANNELS)); taken = np.zeros(2, np.int64)
+    P = np.stack([s.p for s in systems])
+    L = np.stack([s.law_arr for s in systems])
+    S = np.stack([s.state for s in systems])
+    H = np.stack([s.surface for s in systems])
+    A = np.stack([ig.new_acc() for _ in systems])
+    C = np.stack([[6.0, 6.5, s.steady.hook_load, s.steady.hook_load] for s in systems])
+    out = np.zeros((2, 0, ig.N_CHANNELS))
+    taken = np.zeros(2, np.int64)
     ig.run_batch(P, L, ph.template.axial_arr, ph.template.torsion_arr, S, H, 5000, C, out, 0, A, taken, np.ones(2, np.int64))
     for i, s in enumerate(systems):
         s.advance(5000, 6.5, s.steady.hook_load, omega_sp_start=6.0, reset_stats=True)

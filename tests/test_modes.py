@@ -10,7 +10,7 @@ from drill_env.config import make_config
 from drill_env.fem import natural_frequencies
 from drill_env.modes import continuum_frequencies, main, uniform_dispersion_frequencies
 
-# MODEL.md section 2: exact two-section continuum, and the 48+10 consistent-mass mesh
+# docs/MODEL.md section 4: exact two-section continuum, and the 48+10 consistent-mass mesh
 EXACT_AXIAL = [1.629, 3.870, 6.250]
 EXACT_TORSION = [0.448, 1.690, 3.138, 4.618]
 FE_AXIAL = [1.629, 3.872, 6.257]
@@ -69,7 +69,7 @@ def test_mesh_refinement_converges_quadratically(paper):
 
 def test_lumped_model_frequency_is_the_rayleigh_ritz_estimate(paper):
     fr = natural_frequencies(paper, kind="lumped")
-    # 1/t_* of MODEL.md: 2π √((3 I_b + I_p)/(3 C_p)) = 2.205 s
+    # 1/t_* of docs/MODEL.md: 2π √((3 I_b + I_p)/(3 C_p)) = 2.205 s
     assert fr["torsional_hz"][0] == pytest.approx(1 / 2.2051, rel=1e-4)
 
 

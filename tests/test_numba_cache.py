@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numba
 
-import drill_env  # noqa: F401  (configures the cache)
+import drill_env
 from drill_env._numba_cache import KERNEL_SOURCES, configure, kernel_source_hash
 
 

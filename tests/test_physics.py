@@ -1,5 +1,5 @@
 """Time integration against numbers: steady drilling, energy balance, the paper case, trends,
-step and mesh convergence, and the lumped RGD model (MODEL.md sections 3, 5, 6)."""
+step and mesh convergence, and the lumped RGD model (docs/MODEL.md sections 4, 5, 6)."""
 
 import math
 
@@ -34,7 +34,7 @@ def test_steady_state_is_preserved(paper, model, top):
     r = simulate(cfg, wob_kn=15, rpm=120, duration=duration, perturbation=0.0, model=model)
     st = r.meta["steady"]
     assert r.status == "ok" and r.stuck.max() == 0
-    # MODEL.md section 3: d_0 = 1.86 mm/rev, T_0 = 902 N m, V_0 = 13.4 m/h
+    # docs/MODEL.md section 4: d_0 = 1.86 mm/rev, T_0 = 902 N m, V_0 = 13.4 m/h
     assert st["depth_of_cut"] == pytest.approx(1.858e-3, abs=1e-6)
     assert st["tob"] == pytest.approx(902.1, abs=0.1)
     assert st["rop_m_per_h"] == pytest.approx(13.38, abs=0.01)

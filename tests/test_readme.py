@@ -30,3 +30,10 @@ def test_readme_python_example_runs(capsys):
     for code in blocks:
         exec(compile(code, "README.md", "exec"), {})
     assert "return" in capsys.readouterr().out
+
+
+def test_ci_lints_with_the_configured_ruff():
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert "python -m ruff check ." in ci
+    assert ci.index("python -m ruff check .") < ci.index(commands()[1])
+    assert "[tool.ruff" in (ROOT / "pyproject.toml").read_text()

@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import drill_env  # noqa: F401  (registers the env ids)
+import drill_env
 from agents import Tuning, make_controller
 from agents.base import OBS_SCALES
 from drill_env.constants import DerivedConstants, derived_constants

@@ -23,8 +23,8 @@ import os
 # 2-core machine (measured). Takes effect only if set before either library loads its OpenMP runtime.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from .checkpoints import checkpoint_paths, latest_checkpoint, save_checkpoint  # noqa: E402
-from .config import (  # noqa: E402
+from .checkpoints import checkpoint_paths, latest_checkpoint, save_checkpoint
+from .config import (
     ALGOS,
     DEFAULT_ENV_ID,
     DEFAULT_FINAL_EVAL_EPISODES,
@@ -41,9 +41,9 @@ from .config import (  # noqa: E402
     validate_section,
     write_config,
 )
-from .evaluation import final_evaluation, plot_eval_curve  # noqa: E402
-from .run import train  # noqa: E402
-from .zoo import TorchName, UsageError, parse_python_literal, resolve_torch_names, to_zoo_string  # noqa: E402
+from .evaluation import final_evaluation, plot_eval_curve
+from .run import train
+from .zoo import TorchName, UsageError, parse_python_literal, resolve_torch_names, to_zoo_string
 
 __all__ = [
     "ALGOS", "DEFAULT_ENV_ID", "DEFAULT_FINAL_EVAL_EPISODES", "EVAL_SEED", "FINAL_EVAL_SEED", "TorchName", "UsageError", "VEC_ENVS",

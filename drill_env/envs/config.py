@@ -115,7 +115,7 @@ class EnvConfig(BaseModel):
     warmup_attempts: int = Field(20, ge=1, le=1000, description="scenario redraws when a warm-up bounces or never sticks")
 
     @model_validator(mode="after")
-    def _ranges(self) -> "EnvConfig":
+    def _ranges(self) -> EnvConfig:
         for key, (lo, hi) in SCENARIO_LIMITS.items():
             _check_range(f"{key}_range", getattr(self, f"{key}_range"), lo, hi)
         _check_range("rpm_limits", self.rpm_limits, 0.1, 1000.0)

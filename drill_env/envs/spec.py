@@ -15,7 +15,7 @@ The numba kernel (:mod:`drill_env.envs.kernel`) writes the entries in the order 
 from __future__ import annotations
 
 import dataclasses
-from typing import Iterable
+from collections.abc import Iterable
 
 __all__ = [
     "OBS_HIGH",

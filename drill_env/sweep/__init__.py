@@ -93,8 +93,8 @@ import tempfile
 # inherit this environment; the kernels are imported lazily, after this line)
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "drill_env_numba_cache"))
 
-from ..plotting import BOUNCED_COLOR, OFF_BOTTOM_LEVELS, STALLED_COLOR, plot_sweep  # noqa: E402
-from .cells import (  # noqa: E402
+from ..plotting import BOUNCED_COLOR, OFF_BOTTOM_LEVELS, STALLED_COLOR, plot_sweep
+from .cells import (
     CELL_KEYS,
     DONE_STATUSES,
     METRIC_LABELS,
@@ -106,10 +106,10 @@ from .cells import (  # noqa: E402
     run_constant,
     stick_slip_indicator,
 )
-from .cli import _parser, main  # noqa: E402,F401  (_parser: the tests read the help)
-from .core import DEFAULT_DURATION, SweepResult, sweep  # noqa: E402
-from .grid import AXIS_ALIASES, AXIS_ALIASES_INV, Axis, SweepError, make_axis, parse_param, parse_values  # noqa: E402
-from .registry import (  # noqa: E402,F401  (_REGISTRY: the tests unregister by hand)
+from .cli import _parser, main  # noqa: F401  (_parser: the tests read the help)
+from .core import DEFAULT_DURATION, SweepResult, sweep
+from .grid import AXIS_ALIASES, AXIS_ALIASES_INV, Axis, SweepError, make_axis, parse_param, parse_values
+from .registry import (  # noqa: F401  (_REGISTRY: the tests unregister by hand)
     _REGISTRY,
     ENTRY_POINT_GROUP,
     ControllerSpec,
@@ -118,8 +118,8 @@ from .registry import (  # noqa: E402,F401  (_REGISTRY: the tests unregister by 
     register_controller,
     unregister_controller,
 )
-from .run import ray_chunk_size  # noqa: E402
-from .store import FORMAT, cell_key, cell_physics, checkpoint_path, code_fingerprint, physics_files  # noqa: E402
+from .run import ray_chunk_size
+from .store import FORMAT, cell_key, cell_physics, checkpoint_path, code_fingerprint, physics_files
 
 __all__ = [
     "SweepError",

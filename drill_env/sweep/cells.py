@@ -10,7 +10,8 @@ A *record* is what the JSON result holds for the cell: the keys of :data:`CELL_K
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
+from collections.abc import Callable, Mapping, Sequence
 
 from ..config import DrillConfig
 from ..units import rad_to_rpm

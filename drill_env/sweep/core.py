@@ -10,7 +10,8 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Any
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from .._cli import output_file_problem
 from ..config import ConfigError, DrillConfig, load_config
@@ -37,7 +38,7 @@ class SweepResult:
         return {"format": FORMAT, "settings": self.settings, "run": self.run, "cells": self.cells}
 
     @classmethod
-    def load(cls, path: str | Path) -> "SweepResult":
+    def load(cls, path: str | Path) -> SweepResult:
         d = json.loads(Path(path).read_text())
         return cls(d["cells"], d["settings"], d.get("run", {}))
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import importlib.metadata
-from typing import Callable, Union
+from collections.abc import Callable
 
 from .grid import SweepError
 
@@ -48,7 +48,7 @@ class ControllerSpec:
     """A named way of running one cell: ``target`` is ``"module:function"`` or the function."""
 
     name: str
-    target: Union[str, Runner]
+    target: str | Runner
     description: str = ""
     source: str = "registered"  # "registered" or "entry point (DISTRIBUTION)"
 
@@ -69,14 +69,14 @@ _REGISTRY: dict[str, ControllerSpec] = {}
 _PLANNED = ("soft_torque", "soft_speed", "z_torque", "ztorque", "pi", "pid", "torsional_absorber", "rl", "ppo", "sac", "td3")
 
 
-def target_name(target: Union[str, Runner]) -> str:
+def target_name(target: str | Runner) -> str:
     """``"module:function"`` for a target given either way (what the settings record)."""
     if isinstance(target, str):
         return target
     return f"{getattr(target, '__module__', '?')}:{getattr(target, '__qualname__', repr(target))}"
 
 
-def register_controller(name: str, target: Union[str, Runner], description: str = "") -> None:
+def register_controller(name: str, target: str | Runner, description: str = "") -> None:
     """Make ``--controller name`` (and ``sweep(controller=name)``) run cells with ``target``.
 
     ``target``: ``"module:function"`` (resolved in each worker) or the runner function itself (see
@@ -147,7 +147,7 @@ def get_controller(name: str | ControllerSpec | Runner) -> ControllerSpec:
     raise SweepError(f"unknown controller {name!r} (available: {avail})")
 
 
-def resolve_runner(target: Union[str, Runner]) -> Runner:
+def resolve_runner(target: str | Runner) -> Runner:
     """The runner function of a target (``"module:function"`` is imported here, in the caller)."""
     if callable(target):
         return target

@@ -25,7 +25,8 @@ import os
 import signal
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, Future, wait
-from typing import Any, Callable, Iterator, Mapping, Sequence
+from typing import Any
+from collections.abc import Callable, Iterator, Mapping, Sequence
 
 from .cells import error_record, run_cell, run_cells
 from .grid import SweepError

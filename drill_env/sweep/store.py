@@ -16,7 +16,8 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import IO, Any, Mapping, Sequence
+from typing import IO, Any
+from collections.abc import Mapping, Sequence
 
 from ..config import ConfigError
 from .cells import DONE_STATUSES
