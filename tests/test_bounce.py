@@ -177,6 +177,7 @@ def test_landing_is_continuous_in_the_surface(paper):
 # ------------------------------------------------------------------------------------------
 # energy and convergence through bouncing
 # ------------------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_energy_balance_through_repeated_liftoffs_and_landings(paper):
     # 22 kN / 150 rpm bounces at the fourth torsional mode: 834 lift-offs in 300 s, 4 % off bottom.
     # Measured residual: 3.5e-3 of the rig work (2.3 % of the damping loss) at 2 ms, 1.4e-3 at 1 ms
@@ -292,6 +293,7 @@ def test_env_drills_on_through_bounce_and_prices_it():
     env.step([0.0, 0.0])
 
 
+@pytest.mark.slow
 def test_sinking_while_turning_backwards_and_the_held_alternative_at_20kN_60rpm(paper):
     """docs/MODEL.md's backward rotation lets the wear flats alone bear the bit (W <= W_fs), so a bit
     pushed harder sinks without cutting. At 20 kN / 60 rpm it sinks tens of centimetres while

@@ -218,6 +218,7 @@ def test_run_batch_matches_run():
         np.testing.assert_array_equal(A[i], s.acc)
 
 
+@pytest.mark.slow
 def test_sb3_adapter_ppo_smoke():
     from stable_baselines3 import PPO
 
@@ -231,6 +232,7 @@ def test_sb3_adapter_ppo_smoke():
     venv.close()
 
 
+@pytest.mark.slow
 def test_subproc_vec_env_with_module_prefix():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
@@ -285,6 +287,7 @@ def test_render_rgb_array_lazy():
 
 
 # ------------------------------------------------------------------ long episode, stick-slip share
+@pytest.mark.slow
 def test_long_episode_no_nan_no_memory_growth():
     env = gym.make(LUMPED, max_episode_steps=10 * MAX_EPISODE_STEPS)
     env.reset(seed=11)

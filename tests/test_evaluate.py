@@ -183,6 +183,7 @@ def test_cli_help_lists_controllers_and_metrics(capsys):
 
 
 # ------------------------------------------------------------------------------------ acceptance
+@pytest.mark.slow
 def test_z_torque_halves_the_stick_slip_index_without_costing_rop():
     """Issue 3: a Z-torque controller lowers the stick-slip index by >= 50 % against constant
     set-points on the default scenarios without lowering the mean ROP by more than 10 %.

@@ -163,6 +163,7 @@ def test_refining_the_mesh_changes_limit_cycle_by_less_than_2_percent(paper):
     assert_close(base, fine, 0.02)
 
 
+@pytest.mark.slow
 def test_paper_case_mesh_convergence_of_range_and_frequency(paper):
     # 15 kN / 120 rpm: the stick phase is short (3 % of the time) and begins with a fast torque
     # dip at the bit (a BHA wave). The 48+10 mesh resolves the dip to -127 N m; from the 2x mesh on

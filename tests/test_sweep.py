@@ -233,6 +233,7 @@ def test_process_pool_matches_serial(mixed_local):
     assert max(off) > 0.0 and min(off) == 0.0
 
 
+@pytest.mark.slow
 def test_ray_local_instance_gives_identical_cells(mixed_local):
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
@@ -298,6 +299,7 @@ def test_resume_skips_done_cells(tmp_path, monkeypatch, paper):
 
 
 # ---------------------------------------------------------------------------- the map
+@pytest.mark.slow
 def test_paper_trend_on_the_fe_map(tmp_path, capsys):
     out, png = tmp_path / "map.json", tmp_path / "map.png"
     argv = ["--config", "configs/paper.yaml", "--wob", "12.5,15", "--rpm", "60,180", "--duration", "200", "--model", "fe",
@@ -332,6 +334,7 @@ def test_paper_trend_on_the_fe_map(tmp_path, capsys):
     assert (tmp_path / "line.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_module_cli_help_and_run(tmp_path):
     helptext = subprocess.run([sys.executable, "-m", "drill_env.sweep", "--help"], capture_output=True, text=True, check=True).stdout
     for opt in ["--config", "--wob", "--rpm", "--param", "--duration", "--model", "--controller", "--metric", "--backend",

@@ -134,6 +134,7 @@ def test_sac_resume_restores_replay_buffer(tmp_path):
     assert rb.pos * rb.n_envs == 768  # the transitions before the resume were kept
 
 
+@pytest.mark.slow
 def test_interrupt_saves_checkpoint_then_resume(tmp_path, monkeypatch):
     from stable_baselines3 import PPO
 
@@ -153,6 +154,7 @@ def test_interrupt_saves_checkpoint_then_resume(tmp_path, monkeypatch):
     assert saved_timesteps(out / "model.zip") == 1024
 
 
+@pytest.mark.slow
 def test_same_seed_same_model(tmp_path):
     import io
     import zipfile
@@ -222,6 +224,7 @@ def _evaluator_available() -> bool:
         return False
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not _evaluator_available(), reason="agents.evaluate / agents.controllers not available yet")
 def test_final_evaluation_writes_table_and_plot(tmp_path):
     out = tmp_path / "ppo"
@@ -324,6 +327,7 @@ def test_shipped_configs_are_valid(path):
         check_env_kwargs(env_id, sec.get("env_kwargs") or {})
 
 
+@pytest.mark.slow
 def test_rl_zoo3_trains_with_the_shipped_config(tmp_path):
     import rl_zoo3  # noqa: F401  (in the test extra: a missing rl-zoo3 fails here, it is not skipped)
 
