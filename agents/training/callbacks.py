@@ -11,6 +11,8 @@
 
 from __future__ import annotations
 
+import math
+
 import sys
 import time
 from pathlib import Path
@@ -79,27 +81,33 @@ class EpisodeMetricsCallback(BaseCallback):
     """Mean per-interval drilling metrics of each rollout, to TensorBoard (``drill/...``).
 
     PPO: written at every rollout end; off-policy algorithms (a "rollout" is one step): once at
-    least ``min_steps`` env steps have been collected.
+    least ``min_steps`` env steps have been collected. Each metric is averaged over the intervals
+    where it is finite (the interval index is infinite while the bit is stuck through a whole
+    interval: that time shows in ``stuck_fraction``), and the time off bottom is logged too.
     """
 
-    KEYS = ("stick_slip_index", "stuck_fraction", "rop_m_per_h", "bit_rpm_mean")
+    KEYS = ("interval_stick_slip_index", "stuck_fraction", "off_bottom_fraction", "rop_m_per_h", "bit_rpm_mean")
 
     def __init__(self, min_steps: int = 0, verbose: int = 0):
         super().__init__(verbose)
         self.min_steps = min_steps
+        self._reset()
+
+    def _reset(self) -> None:
         self._sums = dict.fromkeys(self.KEYS, 0.0)
+        self._counts = dict.fromkeys(self.KEYS, 0)
         self._n = 0
 
     def _on_training_start(self) -> None:
-        self._sums = dict.fromkeys(self.KEYS, 0.0)
-        self._n = 0
+        self._reset()
 
     def _on_step(self) -> bool:
         for info in self.locals.get("infos", ()):
             for k in self.KEYS:
                 v = info.get(k)
-                if v is not None:
+                if v is not None and math.isfinite(v):
                     self._sums[k] += v
+                    self._counts[k] += 1
             self._n += 1
         return True
 
@@ -110,9 +118,9 @@ class EpisodeMetricsCallback(BaseCallback):
     def _flush(self) -> None:
         if self._n:
             for k in self.KEYS:
-                self.logger.record(f"drill/{k}", self._sums[k] / self._n)
-        self._sums = dict.fromkeys(self.KEYS, 0.0)
-        self._n = 0
+                if self._counts[k]:
+                    self.logger.record(f"drill/{k}", self._sums[k] / self._counts[k])
+        self._reset()
 
 
 class TimeLimitCallback(BaseCallback):
