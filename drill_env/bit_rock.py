@@ -31,11 +31,15 @@ closed form and the admissible one is kept, so stick and slip are resolved witho
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
 
 from .constants import friction_arm, wear_flat_threshold
+
+if TYPE_CHECKING:
+    from .config import DrillConfig
 
 # regime codes (also written to the simulation output)
 SLIP_DOWN = 0  # Ω > 0, V > 0, d > 0: wear flats fully mobilised
@@ -83,7 +87,7 @@ class BitRockLaw:
     """
 
     def __init__(self, radius: float, blades: int, wear_flat_length: float, gamma: float, epsilon: float, zeta: float, sigma: float, mu: float,
-                 backward_axial: str = "filippov"):
+                 backward_axial: str = "filippov") -> None:
         if backward_axial not in BACKWARD_AXIAL:
             raise ValueError(f"backward_axial = {backward_axial!r} (valid: {', '.join(BACKWARD_AXIAL)})")
         self.backward_axial = backward_axial
@@ -99,7 +103,7 @@ class BitRockLaw:
         self.T_fs = self.friction_arm * self.W_fs
 
     @classmethod
-    def from_config(cls, cfg) -> BitRockLaw:
+    def from_config(cls, cfg: DrillConfig) -> BitRockLaw:
         b, r = cfg.bit, cfg.rock
         return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_axial)
 

@@ -170,8 +170,10 @@ def off_bottom_metrics(off_bottom: Sequence[float] | np.ndarray) -> dict[str, An
     return {"off_bottom_fraction": fraction(ob), "liftoffs": int(on[0]) + int(np.count_nonzero(on[1:] & ~on[:-1]))}
 
 
-def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: float, t_from: float = 0.0,
-                   off_bottom=None) -> dict[str, Any]:
+def series_metrics(t: Sequence[float] | np.ndarray, omega: Sequence[float] | np.ndarray, stuck: Sequence[float] | np.ndarray,
+                   depth: Sequence[float] | np.ndarray, tob: Sequence[float] | np.ndarray, wob: Sequence[float] | np.ndarray,
+                   bit_velocity: Sequence[float] | np.ndarray, bit_area: float, t_from: float = 0.0,
+                   off_bottom: Sequence[float] | np.ndarray | None = None) -> dict[str, Any]:
     """Metrics of a sampled run from ``t_from`` on (``{}`` with fewer than two samples there).
 
     Keys: ``stick_slip_index``, ``stuck_fraction``, ``rop_m_per_h`` (mean rate of penetration),
@@ -205,7 +207,10 @@ def series_metrics(t, omega, stuck, depth, tob, wob, bit_velocity, bit_area: flo
     }
 
 
-def interval_series_metrics(t, omega, stuck, rop, mse, off_bottom, backward, t_from: float = 0.0) -> dict[str, Any]:
+def interval_series_metrics(t: Sequence[float] | np.ndarray, omega: Sequence[float] | np.ndarray, stuck: Sequence[float] | np.ndarray,
+                            rop: Sequence[float] | np.ndarray, mse: Sequence[float] | np.ndarray,
+                            off_bottom: Sequence[float] | np.ndarray, backward: Sequence[float] | np.ndarray,
+                            t_from: float = 0.0) -> dict[str, Any]:
     """Metrics from ``t_from`` on of per-control-interval series (the env's ``info``: interval-mid
     times ``t``, mean bit speed ``omega`` [rad/s], stuck, off-bottom and backward fractions, ROP
     [m/h], MSE [MPa]); ``{}`` with fewer than two intervals there. The keys of :func:`series_metrics`

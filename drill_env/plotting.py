@@ -11,6 +11,7 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from .simulate import SimulationResult
     from .sweep import SweepResult
 
 # the stability maps of drill_env.sweep
@@ -28,7 +29,7 @@ def _figure(nrows: int, ncols: int, size):
     return fig, axes
 
 
-def plot_run(res, path: str | Path | None = None, t_from: float | None = None):
+def plot_run(res: SimulationResult, path: str | Path | None = None, t_from: float | None = None) -> Figure:
     """Bit speed, bit axial velocity and depth of cut: time traces (left) and spectrograms (right)."""
     s = res.series
     t = s["t"]

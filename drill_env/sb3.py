@@ -13,7 +13,7 @@ stable_baselines3 is imported only here, so the core package does not require it
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Sequence
 
 import numpy as np
@@ -21,18 +21,23 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from .vector_env import DrillStringVectorEnv
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    import gymnasium as gym
+
 __all__ = ["SB3VecEnv", "make_sb3_vec_env"]
 
 
 class SB3VecEnv(VecEnv):
     """A :class:`DrillStringVectorEnv` seen as a Stable-Baselines3 ``VecEnv``."""
 
-    def __init__(self, venv: DrillStringVectorEnv):
+    def __init__(self, venv: DrillStringVectorEnv) -> None:
         self.venv = venv
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
         self._actions = None
 
-    def reset(self):
+    def reset(self) -> np.ndarray:
         """Reset every env with the seeds of :meth:`seed` and the options of :meth:`set_options`
         (SB3's ``VecEnv`` API: both apply to this one reset, then are cleared)."""
         seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
@@ -46,7 +51,7 @@ class SB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
-    def step_wait(self):
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
         obs, rew, term, trunc, infos = self.venv.step(self._actions)
         dones = term | trunc
         out = self._split(infos, self.num_envs)
@@ -85,16 +90,16 @@ class SB3VecEnv(VecEnv):
     def close(self) -> None:
         self.venv.close()
 
-    def get_attr(self, attr_name: str, indices=None):
+    def get_attr(self, attr_name: str, indices: int | Iterable[int] | None = None) -> list[Any]:
         return [getattr(self.venv, attr_name) for _ in self._idx(indices)]
 
-    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+    def set_attr(self, attr_name: str, value: Any, indices: int | Iterable[int] | None = None) -> None:
         setattr(self.venv, attr_name, value)
 
-    def env_method(self, method_name: str, *args, indices=None, **kwargs):
+    def env_method(self, method_name: str, *args: Any, indices: int | Iterable[int] | None = None, **kwargs: Any) -> list[Any]:
         return [getattr(self.venv, method_name)(*args, **kwargs) for _ in self._idx(indices)]
 
-    def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: int | Iterable[int] | None = None) -> list[bool]:
         return [False for _ in self._idx(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:

@@ -31,6 +31,7 @@ import math
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,6 +41,9 @@ from .config import ConfigError, DrillConfig, load_config
 from .metrics import series_metrics
 from .system import DrillSystem
 from .units import rad_to_rpm, rpm_to_rad
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["SimulationResult", "simulate", "main", "DEFAULT_PERTURBATION"]
 
@@ -125,7 +129,7 @@ class SimulationResult:
             summary = json.loads(str(z["summary"])) if "summary" in z else {}
             return cls(series, str(z["status"]), float(z["end_time"]), json.loads(str(z["meta"])), summary=summary)
 
-    def plot(self, path: str | Path | None = None, t_from: float | None = None):
+    def plot(self, path: str | Path | None = None, t_from: float | None = None) -> Figure:
         """Bit speed, bit axial velocity and depth of cut over time, each with its spectrogram
         (the layout of the paper's Fig. 3). Returns the figure; saves it when ``path`` is given."""
         from .plotting import plot_run

@@ -58,7 +58,7 @@ class DrillSystem:
     track_energy: accumulate the energy-balance terms (small extra cost per step).
     """
 
-    def __init__(self, cfg: DrillConfig, model: str | None = None, dt: float | None = None, track_energy: bool = False):
+    def __init__(self, cfg: DrillConfig, model: str | None = None, dt: float | None = None, track_energy: bool = False) -> None:
         if dt is not None and dt != cfg.numerics.dt:
             cfg = cfg.replace(numerics={"dt": float(dt)})
         if model is not None and model != cfg.model:

@@ -13,7 +13,7 @@ registration) truncates inside the batch.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium.error import ResetNeeded
@@ -28,6 +28,9 @@ from .envs.core import Physics
 from .envs.drill_string import bad_action_message
 from .envs.spec import INFO_ALIASES
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
 __all__ = ["DrillStringVectorEnv"]
 
 _TERM_KEYS = tuple(f"reward_{t}" for t in K.TERMS)
@@ -38,7 +41,7 @@ class DrillStringVectorEnv(VectorEnv):
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any):
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs = {num_envs!r} must be a positive integer")
         if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
@@ -90,7 +93,7 @@ class DrillStringVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | list[int | None] | None = None,
-              options: dict[str, Any] | list[dict[str, Any] | None] | None = None):
+              options: dict[str, Any] | list[dict[str, Any] | None] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Reset every sub-environment. ``seed``: an int (sub-environment ``i`` gets ``seed + i``) or
         one per sub-environment; it also seeds the batch's own :attr:`np_random` (as Gymnasium's
         vector envs do). ``options``: one dict for all, or one dict (or None) per sub-environment."""
@@ -121,7 +124,7 @@ class DrillStringVectorEnv(VectorEnv):
         self._needs_reset = False
         return self._obs.copy(), infos
 
-    def step(self, actions):
+    def step(self, actions: np.ndarray | Sequence[Sequence[float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self._needs_reset:
             raise ResetNeeded("step() was called before reset(): call reset(seed=...) to start the episodes of the batch")
         a = self._act
@@ -178,7 +181,7 @@ class DrillStringVectorEnv(VectorEnv):
             infos["_final_info"] = mask.copy()
         return obs, rewards, terminated, truncated, infos
 
-    def close_extras(self, **kwargs):
+    def close_extras(self, **kwargs: Any) -> None:
         pass
 
     def __getstate__(self):

@@ -37,7 +37,7 @@ SCALE_DOC = spec.SCALES["depth_of_cut"]  # m per revolution
 class Physics:
     """The drilling system and kernel parameters of one environment configuration."""
 
-    def __init__(self, ecfg: EnvConfig):
+    def __init__(self, ecfg: EnvConfig) -> None:
         self.ecfg = ecfg
         base = ecfg.config
         if base is None:
@@ -191,7 +191,8 @@ class Physics:
         return observation_names(self.ecfg.downhole)
 
     # ------------------------------------------------------------------ systems
-    def new_system(self, state=None, surface=None, acc=None, p=None, law=None) -> DrillSystem:
+    def new_system(self, state: np.ndarray | None = None, surface: np.ndarray | None = None, acc: np.ndarray | None = None,
+                   p: np.ndarray | None = None, law: np.ndarray | None = None) -> DrillSystem:
         """A system sharing the template's (immutable) model; its arrays may be views into batch storage."""
         s = copy.copy(self.template)
         s.state = np.zeros_like(self.template.state) if state is None else state

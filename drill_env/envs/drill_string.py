@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -14,6 +14,9 @@ from .config import make_env_config
 from .core import Physics
 from .render import Renderer
 from .spec import INFO_ALIASES, fill_docstring
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 __all__ = ["DrillStringEnv", "bad_action_message"]
 
@@ -183,7 +186,7 @@ class DrillStringEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
 
-    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r} is not supported (valid: None, 'human', 'rgb_array')")
         self.config = make_env_config(**kwargs)
@@ -206,7 +209,7 @@ class DrillStringEnv(gym.Env):
         self._needs_reset = True
 
     # ------------------------------------------------------------------ gym API
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         s = self.system
         info = self.physics.reset_system(s, self._es, self._obs, self._dbuf, self.np_random, options)
@@ -220,7 +223,7 @@ class DrillStringEnv(gym.Env):
                 self._renderer.draw_human()
         return self._obs.copy(), info
 
-    def step(self, action):
+    def step(self, action: np.ndarray | Sequence[float]) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._needs_reset:
             if self._needs_reset == "terminated":
                 raise ResetNeeded("step() was called after the episode terminated (the bit lifted off with "
@@ -257,7 +260,7 @@ class DrillStringEnv(gym.Env):
             self._needs_reset = "terminated"  # the run stopped at the lift-off: stepping on would repeat it
         return self._obs.copy(), t[K.R_TOTAL], code == 1, False, info
 
-    def render(self):
+    def render(self) -> np.ndarray | None:
         if self.render_mode is None:
             gym.logger.warn("render() called without render_mode; use render_mode='rgb_array' or 'human'")
             return None
@@ -266,7 +269,7 @@ class DrillStringEnv(gym.Env):
         self._renderer.draw_human(force=True)
         return None
 
-    def close(self):
+    def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
 

@@ -5,18 +5,26 @@ step writes one row of a preallocated ring buffer (recent 20 s)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .. import integrator as ig
 from ..units import RPM
 from . import kernel as K
 
+if TYPE_CHECKING:
+    import gymnasium as gym
+
+    from ..system import DrillSystem
+    from .core import Physics
+
 WINDOW_S = 20.0
 COLS = ("t", "bit_min", "bit_mean", "bit_max", "top", "wob", "tob", "sp_om", "sp_w")
 
 
 class Renderer:
-    def __init__(self, env, physics):
+    def __init__(self, env: gym.Env, physics: Physics) -> None:
         self.env = env
         self.n = max(2, int(round(WINDOW_S / physics.ecfg.control_dt)))
         self.buf = np.full((self.n, len(COLS)), np.nan)
@@ -27,11 +35,11 @@ class Renderer:
         self._count = 0
         self._window = None
 
-    def clear(self):
+    def clear(self) -> None:
         self.buf[:] = np.nan
         self.k = 0
 
-    def record(self, s, es):
+    def record(self, s: DrillSystem, es: np.ndarray) -> None:
         acc = s.acc
         steps = acc[ig.A_STEPS]
         row = self.buf[self.k % self.n]
@@ -85,7 +93,7 @@ class Renderer:
         img = np.asarray(self.canvas.buffer_rgba())[:, :, :3]
         return np.array(img, dtype=np.uint8)
 
-    def draw_human(self, force: bool = False):
+    def draw_human(self, force: bool = False) -> None:
         self._count += 1
         if not force and self._count % self.human_every:
             return
@@ -112,7 +120,7 @@ class Renderer:
         self._window[0].canvas.draw_idle()  # pragma: no cover
         plt.pause(1e-3)  # pragma: no cover
 
-    def close(self):
+    def close(self) -> None:
         self.fig = None
         self.canvas = None
         if self._window is not None:  # pragma: no cover

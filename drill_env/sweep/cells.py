@@ -10,12 +10,15 @@ A *record* is what the JSON result holds for the cell: the keys of :data:`CELL_K
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Callable, Mapping, Sequence
 
 from ..config import DrillConfig
 from ..units import rad_to_rpm
 from .registry import resolve_runner
+
+if TYPE_CHECKING:
+    from ..simulate import SimulationResult
 
 __all__ = [
     "T_FROM_FRACTION", "METRICS", "METRIC_LABELS", "CELL_KEYS", "DONE_STATUSES",
@@ -49,7 +52,8 @@ CELL_KEYS = (
 DONE_STATUSES = ("ok", "bounced")  # what a resumed sweep keeps ("error" cells are retried)
 
 
-def run_constant(cfg: DrillConfig, *, duration: float, perturbation: float, sample_dt: float, options: Mapping | None = None):
+def run_constant(cfg: DrillConfig, *, duration: float, perturbation: float, sample_dt: float,
+                 options: Mapping | None = None) -> SimulationResult:
     """Cell runner of the ``none``/``constant`` controllers: :func:`drill_env.simulate.simulate`."""
     from ..simulate import simulate
 

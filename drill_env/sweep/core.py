@@ -10,7 +10,7 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from .._cli import output_file_problem
@@ -20,6 +20,9 @@ from .grid import AXIS_ALIASES, Axis, SweepError, make_axis
 from .registry import ControllerSpec, Runner, get_controller, resolve_runner, target_name
 from .run import open_executor, run_tasks
 from .store import FORMAT, append_cell, atomic_write, checkpoint_path, json_default, load_previous, open_checkpoint, physics_key
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["DEFAULT_DURATION", "SweepResult", "sweep"]
 
@@ -54,7 +57,7 @@ class SweepResult:
                 return c
         raise KeyError(values)
 
-    def plot(self, path: str | Path | None = None, metric: str = "stick_slip_index", title: str | None = None):
+    def plot(self, path: str | Path | None = None, metric: str = "stick_slip_index", title: str | None = None) -> Figure:
         """:func:`drill_env.plotting.plot_sweep` of this result."""
         from ..plotting import plot_sweep
 
