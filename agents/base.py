@@ -183,7 +183,7 @@ class Controller:
     needs_stiff_drive = True  # realised as set-point corrections on top of the env's stiff drive
     literature = ""
 
-    def __init__(self, tuning: Tuning):
+    def __init__(self, tuning: Tuning) -> None:
         self.tuning = t = tuning
         if self.observation_set == DOWNHOLE and not t.downhole:
             raise ObservationSetError(
@@ -218,7 +218,8 @@ class Controller:
         """Forget every row's state (the next observation starts an episode)."""
         self._rows = []
 
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+    def predict(self, observation: np.ndarray, state: tuple[np.ndarray, ...] | None = None, episode_start: np.ndarray | None = None,
+                deterministic: bool = True) -> tuple[np.ndarray, None]:
         obs = np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         if single:

@@ -56,7 +56,7 @@ class _Law(Controller):
     summary = ""
     defaults: dict[str, Any] = {}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning)
         bad = set(overrides) - set(self.defaults)
         if bad:
@@ -165,7 +165,7 @@ class ZTorque(_Law):
     literature = "Dwars, S. (2015) Recent advances in soft torque rotary systems, SPE/IADC 173037 (Z-Torque)"
     defaults = {"gain": 1.0, "band_fit": None, "rate_fit": 1.5, "tau_hp": None, "lead": None, "wob_offset_kn": 0.0}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         tau = op["tau_hp"] if op["tau_hp"] is not None else 4.0 / t.w1
@@ -213,7 +213,7 @@ class ZTorqueBackoff(ZTorque):
     summary = "Z-torque plus weight-on-bit lowered by half the WOB band (against bit bounce)"
     defaults = {**ZTorque.defaults, "wob_offset_kn": None}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         if overrides.get("wob_offset_kn") is None:
             overrides["wob_offset_kn"] = -0.5 * tuning.wob_band / 1e3
         super().__init__(tuning, **overrides)
@@ -245,7 +245,7 @@ class SoftTorque(_Law):
                   "Halsey, G. W., Kyllingstad, Å. & Kylling, A. (1988) Torque feedback used to cure slip-stick motion, SPE 18049")
     defaults = {"gain": 0.5, "band_fit": 0.4, "rate_fit": None, "tau_hp": None, "f_lp_ratio": 3.0, "lead": None}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         tau_h = op["tau_hp"] if op["tau_hp"] is not None else 2.0 / t.w1
@@ -308,7 +308,7 @@ class SoftSpeed(_Law):
     literature = "Kyllingstad, Å. & Nessjøen, P. J. (2009) A new stick-slip prevention system, SPE/IADC 119660 (SoftSpeed)"
     defaults = {"kp_ratio": 4.0, "f_ratio": 1.0, "predict": 1.5}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         self._ks = op["kp_ratio"] * t.zeta_p
@@ -369,7 +369,7 @@ class BitSpeedFeedback(_Law):
                   "via proportional-derivative control, Appl. Math. Model. (2020)")
     defaults = {"damping": 0.5, "band_fit": 0.3, "rate_fit": None, "f_lp_ratio": 3.0}
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         self._kd = 2.0 * op["damping"] / t.w1
@@ -417,7 +417,7 @@ class WobModulation(_Law):
     defaults = {"band_fit": 1.0, "f_lp_ratio": 3.0}
     needs_stiff_drive = False
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         self._kw_match = 2.0 * t.rock_zeta * t.zeta_p / t.bit_radius
@@ -463,7 +463,7 @@ class DrillersRule(_Law):
     defaults = {"high": 0.5, "periods": 2.0, "rpm_steps": 4, "wob_steps": 4, "use_rpm": True, "use_wob": True}
     needs_stiff_drive = False
 
-    def __init__(self, tuning: Tuning, **overrides: Any):
+    def __init__(self, tuning: Tuning, **overrides: Any) -> None:
         super().__init__(tuning, **overrides)
         t, op = tuning, self.opts
         self._n = max(1, int(round(op["periods"] / t.f1 / t.control_dt)))
