@@ -48,10 +48,13 @@ import math
 import sys
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import gymnasium as gym
 
 __all__ = [
     "METRICS",
@@ -277,7 +280,7 @@ def _make_env(env_id: str, env_kwargs: Mapping[str, Any]):
         raise ValueError(f"--env-id {env_id!r}: {exc}") from None
 
 
-def run_episode(env, policy, seed: int, settle: float = 10.0, record: bool = False) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+def run_episode(env: gym.Env, policy: Any, seed: int, settle: float = 10.0, record: bool = False) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
     """One deterministic episode of ``policy`` from ``env.reset(seed=seed)``: metrics (+ trace)."""
     obs, info = env.reset(seed=seed)
     policy.reset()

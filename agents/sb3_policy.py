@@ -74,7 +74,7 @@ class TrainedPolicy:
         """Time limit of the training env if it was changed there (``env_kwargs["max_episode_steps"]``)."""
         return self.env_kwargs.get("max_episode_steps")
 
-    def normalize_obs(self, obs) -> np.ndarray:
+    def normalize_obs(self, obs: np.ndarray) -> np.ndarray:
         """Raw observation(s) → what the network saw in training (float32)."""
         obs = np.asarray(obs, dtype=np.float32)
         n = self.model.observation_space.shape[0]
@@ -87,7 +87,8 @@ class TrainedPolicy:
         out = np.clip((obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon), -self.clip_obs, self.clip_obs)
         return out.astype(np.float32)
 
-    def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
+    def predict(self, obs: np.ndarray, state: tuple[np.ndarray, ...] | None = None, episode_start: np.ndarray | None = None,
+                deterministic: bool = True) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
         """SB3's ``predict`` on raw env observations: ``(action, state)``; action in [-1, 1]."""
         return self.model.predict(self.normalize_obs(obs), state=state, episode_start=episode_start, deterministic=deterministic)
 

@@ -19,10 +19,13 @@ drive running that loop itself at every 2 ms step, constant set-points).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from collections.abc import Mapping
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from drill_env.config import DrillConfig
 
 __all__ = ["run_controller", "SWEEP_CONTROLLERS", "ControllerRun"]
 
@@ -54,7 +57,7 @@ class ControllerRun:
         return m
 
 
-def run_controller(name: str, cfg, *, duration: float, perturbation: float, sample_dt: float, options: Mapping | None = None) -> ControllerRun:
+def run_controller(name: str, cfg: DrillConfig, *, duration: float, perturbation: float, sample_dt: float, options: Mapping | None = None) -> ControllerRun:
     """Run controller ``name`` for ``duration`` seconds at the cell configuration ``cfg``.
 
     ``options`` are extra environment keywords (e.g. ``{"rpm_rate": 100}``). ``sample_dt`` is not
@@ -121,7 +124,7 @@ def _description(name: str) -> str:
 
 
 def _runner(name: str):
-    def run(cfg, *, duration, perturbation, sample_dt, options=None):
+    def run(cfg: DrillConfig, *, duration: float, perturbation: float, sample_dt: float, options: Mapping | None = None) -> ControllerRun:
         return run_controller(name, cfg, duration=duration, perturbation=perturbation, sample_dt=sample_dt, options=options)
 
     run.__name__ = run.__qualname__ = f"run_{name}"

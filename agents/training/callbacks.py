@@ -45,7 +45,7 @@ class PrunedCheckpointCallback(CheckpointCallback):
 class SaveVecNormalizeOnBest(BaseCallback):
     """Saves the VecNormalize statistics to ``path`` (``callback_on_new_best`` of the EvalCallback)."""
 
-    def __init__(self, path: str | Path, verbose: int = 0):
+    def __init__(self, path: str | Path, verbose: int = 0) -> None:
         super().__init__(verbose)
         self.path = Path(path)
 
@@ -60,7 +60,7 @@ class ResumableEvalCallback(EvalCallback):
     """EvalCallback that also evaluates before training (step 0) and, with ``resumed=True``, continues
     the evaluations (and the best mean reward) saved in ``<log_path>/evaluations.npz``."""
 
-    def __init__(self, *args: Any, resumed: bool = False, **kwargs: Any):
+    def __init__(self, *args: Any, resumed: bool = False, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.resumed = resumed
 
@@ -88,7 +88,7 @@ class EpisodeMetricsCallback(BaseCallback):
 
     KEYS = ("interval_stick_slip_index", "stuck_fraction", "off_bottom_fraction", "rop_m_per_h", "bit_rpm_mean")
 
-    def __init__(self, min_steps: int = 0, verbose: int = 0):
+    def __init__(self, min_steps: int = 0, verbose: int = 0) -> None:
         super().__init__(verbose)
         self.min_steps = min_steps
         self._reset()
@@ -127,7 +127,7 @@ class TimeLimitCallback(BaseCallback):
     """Stops training (as finished: the final model is saved) after ``minutes`` of learning; ``reached``
     tells whether it did."""
 
-    def __init__(self, minutes: float, verbose: int = 0):
+    def __init__(self, minutes: float, verbose: int = 0) -> None:
         super().__init__(verbose)
         self.minutes = minutes
         self.reached = False

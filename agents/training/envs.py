@@ -33,7 +33,7 @@ def make_vec_env(kind: str, env_id: str, n_envs: int, seed: int, env_kwargs: dic
 class ReseedOnReset(VecEnvWrapper):
     """Re-seed at every ``reset()``: each evaluation replays the same held-out scenarios."""
 
-    def __init__(self, venv: VecEnv, seed: int):
+    def __init__(self, venv: VecEnv, seed: int) -> None:
         super().__init__(venv)
         self._eval_seed = seed
 
