@@ -4,7 +4,6 @@ are the ones applied at evaluation; invalid command lines fail clearly; rl-zoo3 
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
@@ -207,30 +206,30 @@ def test_saved_normalisation_statistics_are_used(tmp_path):
         load_policy(out / "checkpoints" / "model_512_steps.zip", algo="sac")
 
 
-def test_final_evaluation_skipped_cleanly(tmp_path, capsys, monkeypatch):
+def test_final_evaluation_failure_keeps_the_training_results(tmp_path, capsys, monkeypatch):
+    import agents.evaluate
+
     out = tmp_path / "ppo"
     assert train.main(tiny_args("ppo", out, 256, "--eval-freq", "0")) == 0
     assert not (out / "evaluation.json").exists()  # --no-final-eval
-    real = importlib.util.find_spec
-    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "agents.evaluate" else real(name, *a))
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no evaluation today")
+
+    monkeypatch.setattr(agents.evaluate, "evaluate", broken)
     assert train.final_evaluation(out) is None
-    assert "final evaluation skipped" in capsys.readouterr().err
-
-
-def _evaluator_available() -> bool:
-    try:
-        return all(importlib.util.find_spec(m) is not None for m in ("agents.evaluate", "agents.controllers"))
-    except (ImportError, ValueError):
-        return False
+    assert "final evaluation failed: RuntimeError: no evaluation today" in capsys.readouterr().err
+    assert (out / "model.zip").is_file() and not (out / "evaluation.json").exists()
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not _evaluator_available(), reason="agents.evaluate / agents.controllers not available yet")
 def test_final_evaluation_writes_table_and_plot(tmp_path):
     out = tmp_path / "ppo"
     assert train.main(tiny_args("ppo", out, 256, "--eval-freq", "0")) == 0
     res = train.final_evaluation(out, episodes=2, quiet=True)
-    assert res is not None
+    model = next(k for k in res if k.startswith("ppo:"))  # the run's model, next to every classical controller
+    assert "constant" in res and res[model]["episodes"] == 2 and res["constant"]["episodes"] == 2
+    assert all(k in res[model] for k in ("stick_slip_index", "off_bottom_fraction", "return"))
     for f in ("evaluation.json", "evaluation.csv", "evaluation.png", "evaluation.txt"):
         assert (out / f).is_file(), f
 

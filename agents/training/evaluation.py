@@ -3,8 +3,6 @@ classical controllers (``evaluation.txt/.json/.csv/.png``), run in-process by :m
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import json
 import shlex
 import sys
@@ -82,18 +80,13 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
     ``AGENT_ONLY_ENV_KEYS``. Episodes are seeded ``seed, seed + 1, ...`` (held out from training and
     from the EvalCallback, ``EVAL_SEED``). Writes ``evaluation.txt`` (the table), ``evaluation.json``,
     ``evaluation.csv`` and ``evaluation.png`` in ``run_dir`` and prints the table; returns the
-    summary as written to the JSON, or None when ``agents.evaluate`` is not available or fails (with
-    a message; training results are kept either way).
+    summary as written to the JSON, or None when the evaluation fails (with a message; training
+    results are kept either way).
     """
+    from .. import controllers as ctrl_mod
+    from .. import evaluate as ev_mod
+
     run_dir = Path(run_dir)
-    try:
-        available = all(importlib.util.find_spec(m) is not None for m in ("agents.evaluate", "agents.controllers"))
-    except (ImportError, ValueError):
-        available = False
-    if not available:
-        print("train.py: final evaluation skipped: agents.evaluate is not available", file=sys.stderr)
-        return None
-    ev_mod = importlib.import_module("agents.evaluate")
     cfg = yaml.safe_load((run_dir / "config.yaml").read_text())
     ctrl_kwargs = {k: v for k, v in (cfg.get("env_kwargs") or {}).items() if k not in AGENT_ONLY_ENV_KEYS}
     files = {ext: run_dir / f"evaluation.{ext}" for ext in ("json", "csv", "png", "txt")}
@@ -103,7 +96,7 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
     if not quiet:
         print("final evaluation (the same as:", shlex.join(cmd) + ")", flush=True)
     try:
-        names = (_all_controllers(importlib.import_module("agents.controllers"), ctrl_kwargs) if controllers == "all"
+        names = (_all_controllers(ctrl_mod, ctrl_kwargs) if controllers == "all"
                  else [c.strip() for c in controllers.split(",") if c.strip()])
         entries = [ev_mod.controller_entry(c, cfg["env_id"], ctrl_kwargs) for c in names]
         entries.append(ev_mod.model_entry(str(run_dir), cfg["algo"]))
