@@ -64,7 +64,7 @@ class DrillStringVectorEnv(VectorEnv):
         self._p = np.zeros((n, ig.P_SIZE))
         self._law = np.zeros((n, t.law_arr.size))
         self.systems = [ph.new_system(self._state[i], self._surf[i], self._acc[i], self._p[i], self._law[i]) for i in range(n)]
-        self._es = np.zeros((n, K.X_SIZE))
+        self._es = np.zeros((n, ph.es_size))
         self._obs = np.zeros((n, ph.n_obs), np.float32)
         self._dbuf = np.zeros((n, ph.dbuf_rows, K.N_DOWN))
         self._terms = np.zeros((n, K.N_TERMS + 1))
@@ -143,7 +143,7 @@ class DrillStringVectorEnv(VectorEnv):
                              f"the batch is now inconsistent, reset it")
         if ph.ecfg.obs_noise > 0.0:
             for i in range(self.num_envs):
-                ph.add_noise(self._obs[i], self._rngs[i])
+                ph.add_noise(self._obs[i], self._rngs[i], self._es[i])
         tm = self._terms
         rewards = tm[:, K.R_TOTAL].copy()
         terminated = codes == 1

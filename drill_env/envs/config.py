@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationIn
 
 from ..config import ConfigError, DrillConfig, _format_error, reject_bool
 
-__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "check_scenario_value"]
+__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "check_scenario_value", "whole_intervals"]
 
 Range = tuple[float, float]
 
@@ -49,6 +49,16 @@ def check_scenario_value(name: str, x: float, lo: float, hi: float, *, open_lo: 
         rng = f"{lo:.4g} {'<' if open_lo else '<='} {name} {'<' if open_hi else '<='} {hi:.4g}{u}"
         head = f"{what} {name}" if what else name
         raise ValueError(f"{head} = {x!r}{u} is out of range (valid range: {rng}{'; ' + why if why else ''})")
+
+
+def whole_intervals(name: str, seconds: float, control_dt: float, hi: float) -> int:
+    """``seconds`` as a whole number of control intervals; ``ValueError`` naming ``name``, its value and the
+    valid values unless it is one (to 1e-9 relative; ``0 <= seconds <= hi`` is checked by the field)."""
+    k = int(round(seconds / control_dt))
+    if abs(k * control_dt - seconds) > 1e-9 * control_dt:
+        raise ValueError(f"{name} = {seconds!r} s must be a whole multiple of control_dt = {control_dt:g} s "
+                         f"(valid: k × {control_dt:g} s with k = 0, 1, 2, … up to {hi:g} s)")
+    return k
 
 
 class EnvConfig(BaseModel):
@@ -87,10 +97,18 @@ class EnvConfig(BaseModel):
     rpm_rate: float = Field(1000.0, gt=0, le=1e4, description="rig speed set-point rate limit [rev/min per s]")
     wob_rate_kn: float = Field(5.0, gt=0, le=1e3, description="surface-WOB (hook-load) rate limit [kN/s]")
     rpm_limits: Range = Field((10.0, 250.0), description="absolute rig-speed set-point limits [rev/min]")
+    setpoint_latency: float = Field(
+        0.0, ge=0, le=5.0,
+        description="delay [s] with which the commanded set-points (speed and hook load) reach the top drive and the hook, "
+                    "a whole multiple of control_dt")
     # ---- observations ----------------------------------------------------------------------
     downhole: bool = Field(True, description="include downhole (bit) signals in the observation")
     obs_noise: float = Field(0.0, ge=0, le=1.0, description="std of Gaussian noise on measured entries [observation units]")
     telemetry_delay: float = Field(0.0, ge=0, le=60.0, description="delay of the downhole entries [s], a multiple of control_dt")
+    telemetry_period: float = Field(
+        0.0, ge=0, le=60.0,
+        description="the downhole entries are refreshed every telemetry_period [s] and held in between, a whole multiple of "
+                    "control_dt (0: every control interval)")
     # ---- reward ----------------------------------------------------------------------------
     w_rop: float = Field(1.0, ge=0, description="weight of ROP / nominal ROP")
     w_fluctuation: float = Field(1.0, ge=0, description="weight of the mean of ((Ω_bit − Ω_nom)/Ω_nom)^2")
@@ -122,6 +140,9 @@ class EnvConfig(BaseModel):
         lo, hi = self.rpm_limits
         if not (lo <= self.rpm_range[0] and self.rpm_range[1] <= hi):
             raise ValueError(f"rpm_range = {self.rpm_range!r} must lie inside rpm_limits = {self.rpm_limits!r}")
+        for name in ("setpoint_latency", "telemetry_delay", "telemetry_period"):
+            hi = next(m.le for m in type(self).model_fields[name].metadata if hasattr(m, "le"))
+            whole_intervals(name, getattr(self, name), self.control_dt, hi)
         if self.rig == "imposed" and self.drive != "stiff":
             raise ValueError(f"drive = {self.drive!r} needs rig = 'top_drive' (valid with rig='imposed': 'stiff')")
         if self.config is not None and isinstance(self.config, str) and not Path(self.config).is_file():

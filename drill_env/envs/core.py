@@ -18,7 +18,7 @@ from ..system import DrillSystem
 from ..units import RPM
 from . import kernel as K
 from . import spec
-from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value
+from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
 from .spec import OBS_ADDED, OBS_HIGH, observation_names
 
 __all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "RESET_OPTION_KEYS", "strict_bool"]
@@ -67,10 +67,14 @@ class Physics:
         if n < 1 or abs(n * dt - ecfg.control_dt) > 1e-9 * ecfg.control_dt:
             raise ConfigError(f"control_dt = {ecfg.control_dt!r} s must be a whole multiple of the step dt = {dt:g} s (valid: k × {dt:g}, k >= 1)")
         self.n_steps = n
-        nd = int(round(ecfg.telemetry_delay / ecfg.control_dt))
-        if abs(nd * ecfg.control_dt - ecfg.telemetry_delay) > 1e-9 * max(ecfg.control_dt, 1e-12):
-            raise ConfigError(f"telemetry_delay = {ecfg.telemetry_delay!r} s must be a whole multiple of control_dt = {ecfg.control_dt:g} s")
+        # whole numbers of control intervals (EnvConfig has checked that they are)
+        cdt = ecfg.control_dt
+        nd = whole_intervals("telemetry_delay", ecfg.telemetry_delay, cdt, math.inf)
         self.delay = nd
+        self.latency = nl = whole_intervals("setpoint_latency", ecfg.setpoint_latency, cdt, math.inf)
+        self.telemetry_every = max(1, whole_intervals("telemetry_period", ecfg.telemetry_period, cdt, math.inf))
+        # the env state: the X_* slots, then the latency ring buffer (speed, surface WOB) of nl intervals
+        self.es_size = K.X_SIZE + 2 * nl
         self.constants = c = t.constants  # the configuration's DerivedConstants (drill_env.constants)
         self.W_fs = c.W_fs
         self.weight = float(t.model.axial.force.sum())
@@ -134,6 +138,8 @@ class Physics:
         ep[K.E_EMA] = min(1.0, ecfg.control_dt / ecfg.speed_ema_tau)
         ep[K.E_DOWNHOLE] = 1.0 if ecfg.downhole else 0.0
         ep[K.E_DELAY] = nd
+        ep[K.E_LATENCY] = nl
+        ep[K.E_TELEMETRY_EVERY] = self.telemetry_every
         for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):
             ep[slot] = getattr(ecfg, term.weight)
         for quantity, slot in K.E_SCALES.items():
@@ -144,6 +150,7 @@ class Physics:
         self.n_obs = len(observation_names(ecfg.downhole))
         self.dbuf_rows = nd + 1
         self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
+        self.measured_surface = self.measured < K.N_SURFACE  # mask of the measured entries that are surface ones
 
     def check_rock(self, epsilon_mpa: float) -> None:
         """Raise :class:`ConfigError` if a rock of intrinsic specific energy ``epsilon_mpa`` is too
@@ -281,6 +288,10 @@ class Physics:
         es[K.X_NOM_OM] = omega
         es[K.X_NOM_W] = wob
         es[K.X_ROP_NOM] = st.rop
+        es[K.X_DRV_OM] = omega  # the set-points the drive follows, and the latency buffer: all nominal
+        es[K.X_DRV_W] = wob
+        es[K.X_SIZE::2] = omega
+        es[K.X_SIZE + 1::2] = wob
         K.observe(s.state, s.na, s.nt, s.acc, es, self.ep, obs, dbuf)
         return {
             "scenario": {k: float(draw[k]) for k in SCENARIO_KEYS},
@@ -290,10 +301,22 @@ class Physics:
             "nominal_rop_m_per_h": float(st.rop * 3600.0),
         }
 
-    def add_noise(self, obs: np.ndarray, rng: np.random.Generator) -> None:
+    def downhole_fresh(self, es: np.ndarray) -> bool:
+        """Whether the kernel refreshed the downhole entries in the interval just simulated (every
+        ``telemetry_period``, counted from the reset; :func:`drill_env.envs.kernel._observe_one`)."""
+        return int(es[K.X_STEPS]) % self.telemetry_every == 0
+
+    def add_noise(self, obs: np.ndarray, rng: np.random.Generator, es: np.ndarray | None = None) -> None:
+        """Add ``obs_noise`` to the measured entries. Between telemetry updates (``es`` given and
+        :meth:`downhole_fresh` false) the downhole entries hold the last update, its noise included,
+        and get none; the same normals are drawn either way (one per measured entry)."""
         if self.ecfg.obs_noise > 0.0:
             idx = self.measured
             z = rng.standard_normal(idx.size)
+            if es is not None and self.telemetry_every > 1 and not self.downhole_fresh(es):
+                keep = self.measured_surface
+                idx = idx[keep]
+                z = z[keep]
             obs[idx] = np.clip(obs[idx].astype(np.float64) + self.ecfg.obs_noise * z, -OBS_HIGH, OBS_HIGH)
 
 

@@ -196,7 +196,7 @@ class DrillStringEnv(gym.Env):
         self.action_space = ph.action_space()
         self.obs_names = ph.obs_names()
         self.system = s = ph.new_system()
-        self._es = np.zeros(K.X_SIZE)
+        self._es = np.zeros(ph.es_size)
         self._obs = np.zeros(ph.n_obs, np.float32)
         self._dbuf = np.zeros((ph.dbuf_rows, K.N_DOWN))
         self._terms = np.zeros(K.N_TERMS + 1)
@@ -243,7 +243,7 @@ class DrillStringEnv(gym.Env):
         if code < 0:
             raise ValueError(f"action {np.asarray(action).tolist()} is not finite (NaN or infinite values are not allowed)")
         if self.physics.ecfg.obs_noise > 0.0:
-            self.physics.add_noise(self._obs, self.np_random)
+            self.physics.add_noise(self._obs, self.np_random, self._es)
         t = self._terms.tolist()
         m = self._metrics.tolist()
         info = dict(zip(_TERM_KEYS, t))

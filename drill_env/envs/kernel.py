@@ -49,11 +49,13 @@ E_HIGH = 26  # observation bound
 E_BIT_AREA = 27  # π a^2 [m^2]
 E_W_OFF = 28  # weight of the fraction of the interval off bottom
 E_W_BACK = 29  # weight of the fraction of the interval turning backwards
-E_SIZE = 30
+E_LATENCY = 30  # set-point latency [intervals]: the drive follows the commanded set-points this much later
+E_TELEMETRY_EVERY = 31  # downhole entries refreshed every this many intervals (1: every interval)
+E_SIZE = 32
 
 # ---- env state (per system) ---------------------------------------------------------------
-X_SP_OM = 0  # applied rig-speed set-point [rad/s]
-X_SP_W = 1  # applied surface WOB [N]
+X_SP_OM = 0  # commanded rig-speed set-point (band and rate limits applied) [rad/s]
+X_SP_W = 1  # commanded surface WOB [N]
 X_TGT_OM = 2  # target (increment mode) [rad/s]
 X_TGT_W = 3
 X_PREV_A0 = 4  # previous action
@@ -64,7 +66,12 @@ X_NOM_W = 8  # nominal surface WOB [N]
 X_ROP_NOM = 9  # steady ROP at the nominal set-points [m/s]
 X_DPTR = 10  # telemetry ring-buffer pointer
 X_STEPS = 11  # control intervals since reset
-X_SIZE = 12
+X_DRV_OM = 12  # rig-speed set-point the top drive follows (X_SP_OM of E_LATENCY intervals earlier) [rad/s]
+X_DRV_W = 13  # surface WOB the hook applies [N]
+X_LPTR = 14  # latency ring-buffer pointer
+X_SIZE = 15
+# then, with E_LATENCY = L > 0, the latency ring buffer: L pairs (speed, WOB) of commanded set-points
+# from X_SIZE on (slot X_SIZE + 2 X_LPTR holds the oldest); the env state has X_SIZE + 2 L entries
 
 # ---- reward terms, metrics and observations: names and order from the spec (drill_env.envs.spec) ------
 TERMS = spec.TERM_NAMES
@@ -173,10 +180,13 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
             row[7] = stuck
             row[8] = off
         es[X_DPTR] = ptr
-        # the oldest row is the one written ``delay`` intervals ago
-        old = dbuf[(ptr + 1) % nd]
-        for k in range(N_DOWN):
-            obs[N_SURFACE + k] = old[k]
+        # sample-and-hold telemetry: refreshed every E_TELEMETRY_EVERY intervals counted from the reset,
+        # left as they are in between (they hold the last update, its noise included)
+        if fill or int(es[X_STEPS]) % int(ep[E_TELEMETRY_EVERY]) == 0:
+            # the oldest row is the one written ``delay`` intervals ago
+            old = dbuf[(ptr + 1) % nd]
+            for k in range(N_DOWN):
+                obs[N_SURFACE + k] = old[k]
 
 
 @njit(cache=True)
@@ -210,17 +220,32 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     es[X_TGT_W] = tgt_w
     new_om = sp_om + _clip(tgt_om - sp_om, -ep[E_RATE_OM], ep[E_RATE_OM])
     new_w = sp_w + _clip(tgt_w - sp_w, -ep[E_RATE_W], ep[E_RATE_W])
+    # set-point latency: the drive and the hook get the commanded set-points of E_LATENCY intervals ago
+    nl = int(ep[E_LATENCY])
+    if nl > 0:
+        ptr = int(es[X_LPTR])
+        j = X_SIZE + 2 * ptr
+        drv_om = es[j]
+        drv_w = es[j + 1]
+        es[j] = new_om
+        es[j + 1] = new_w
+        es[X_LPTR] = (ptr + 1) % nl
+    else:
+        drv_om = new_om
+        drv_w = new_w
     weight = ep[E_WEIGHT]
-    ctrl[0] = sp_om
-    ctrl[1] = new_om
-    ctrl[2] = weight - sp_w
-    ctrl[3] = weight - new_w
+    ctrl[0] = es[X_DRV_OM]
+    ctrl[1] = drv_om
+    ctrl[2] = weight - es[X_DRV_W]
+    ctrl[3] = weight - drv_w
     ig.reset_acc(acc)
     n = int(ep[E_NSTEPS])
     taken = ig.run(p, law, axial, torsion, state, surf, n, ctrl, out, 0, acc)
     stopped = taken < n
     es[X_SP_OM] = new_om
     es[X_SP_W] = new_w
+    es[X_DRV_OM] = drv_om
+    es[X_DRV_W] = drv_w
     es[X_EMA_OM] += ep[E_EMA] * (new_om - es[X_EMA_OM])
     es[X_STEPS] += 1.0
     da0 = 0.5 * (a0 - es[X_PREV_A0])
