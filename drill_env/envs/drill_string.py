@@ -89,6 +89,18 @@ class DrillStringEnv(gym.Env):
     modes (Z-torque then only works at 7 % of its matched gain, −63 % instead of −80 % stick-slip
     index).
 
+    Set-point latency (``setpoint_latency = L`` s, a whole multiple of ``control_dt`` up to 5 s;
+    default 0): the set-points the agent commands (after the band and rate limits) reach the rig L
+    later, as over a rig's control network and drive command path (tens to hundreds of milliseconds;
+    0.1–0.3 s is the range worth testing, and 5 s spans two first-mode stick-slip periods). Over each interval
+    the top drive's speed loop and the hook follow the ramp commanded L earlier; until L has passed
+    after a reset they hold the nominal set-points of the warm-up. Both set-points are delayed:
+    speed and hook load go through the same command path, so a controller that moves them together keeps
+    them in step, and with the hook load rate-limited to 5 kN/s the delay on the weight alone hardly
+    matters. ``rig_speed_setpoint``, ``info["rig_rpm_setpoint"]`` and ``info["surface_wob_kn"]`` are
+    the commanded set-points (what the controller knows it sent; the speed-deviation reward averages
+    the commanded speed); the measured entries (``top_drive_speed``, ``hook_load_wob``, …) show the rig.
+
     ## Observation space
     ``Box(-10, 10, ({n_obs},), float32)`` ({n_surface} entries with ``downhole=False``); every entry is clipped to
     ±10. Interval statistics are over the physics steps of the last control interval. The table is
@@ -97,8 +109,13 @@ class DrillStringEnv(gym.Env):
     {observation_table}
 
     Entries {downhole_entries} are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
-    multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``obs_noise = σ`` Gaussian
-    noise of standard deviation σ (observation units) is added to the measured entries {measured_entries}.
+    multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``telemetry_period = P`` (a
+    multiple of ``control_dt``; 0, the default, refreshes them every interval) they are sampled and held, as
+    mud-pulse telemetry sends one frame every 0.5–2 s: at the reset and every P after it they
+    become the values of the interval that ended ``telemetry_delay`` earlier (that interval's
+    statistics, not the period's), and they hold them until the next update. With ``obs_noise = σ`` Gaussian
+    noise of standard deviation σ (observation units) is added to the measured entries {measured_entries}
+    (held downhole entries keep the noise of their update).
 
     ## Rewards
     Per interval, ``reward = Σ reward_*`` (each term is in ``info``):
@@ -150,8 +167,9 @@ class DrillStringEnv(gym.Env):
     ``drill_env.ConfigError`` naming it, its value and the valid range). Main ones: ``model``,
     ``config`` (physics :class:`~drill_env.DrillConfig` or YAML), ``rig`` (``"top_drive"`` or the
     paper's ``"imposed"``), ``drive``, the drive gains, ``control_dt``, ``action_mode``, the bands and
-    rate limits, ``downhole``, ``obs_noise``, ``telemetry_delay``, the reward weights, ``warmup`` and
-    the scenario ranges, and ``render_mode`` (``"rgb_array"`` or ``"human"``).
+    rate limits, ``setpoint_latency``, ``downhole``, ``obs_noise``, ``telemetry_delay``,
+    ``telemetry_period``, the reward weights, ``warmup`` and the scenario ranges, and
+    ``render_mode`` (``"rgb_array"`` or ``"human"``).
 
     Drives (``drive=``), all run by the top drive at every 2 ms step:
 
@@ -170,6 +188,11 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
+    * v0 (after drill-env 0.2): options ``setpoint_latency`` (the rig follows the commanded set-points
+      later) and ``telemetry_period`` (sample-and-hold downhole entries); at their defaults every
+      trajectory is that of 0.2, bit for bit. ``rig_speed_setpoint`` and ``info["rig_rpm_setpoint"]``,
+      ``info["surface_wob_kn"]`` are documented as the commanded set-points (the applied ones without
+      latency, as before).
     * v0 (drill-env 0.2): the bit drills on through bit bouncing (rock surface under the blades) and
       turns backwards when the string torque falls below ``−T_fs``; no termination by default
       (``terminate_on_bounce``); reward terms ``reward_off_bottom`` and ``reward_backward``;
