@@ -44,6 +44,8 @@ __all__ = [
     "load_config",
     "make_config",
     "set_path",
+    "auto_time_step",
+    "AUTO_DT_INTERVAL",
 ]
 
 
@@ -79,14 +81,29 @@ class _Frozen(BaseModel):
         return reject_bool(cls, value, info)
 
 
+MAX_SECTION_ELEMENTS = 10_000  # the most linear elements one section may have
+
+
 class SectionConfig(_Frozen):
-    """One uniform tubular section of the string (listed from the rig down to the bit)."""
+    """One uniform tubular section of the string (listed from the rig down to the bit).
+
+    The mesh is given either as a count, ``elements``, or as a target element length,
+    ``element_length`` [m] (exactly one of the two): ``elements = ceil(length / element_length)``,
+    at least 1, so no element is longer than the target. The count is resolved when the
+    configuration is built; ``elements`` then always holds it, and :meth:`DrillConfig.to_dict`
+    writes the resolved count (not ``element_length``), so a dumped configuration reproduces the
+    same mesh (see docs/WELLS.md).
+    """
 
     name: str = "section"
     length: float = Field(gt=0, description="section length [m]")
     r_outer: float = Field(gt=0, description="outer radius [m]")
     r_inner: float = Field(ge=0, description="inner radius [m] (0 for a solid bar)")
-    elements: int = Field(ge=1, le=10_000, description="number of linear finite elements")
+    elements: int | None = Field(None, ge=1, le=MAX_SECTION_ELEMENTS,
+                                 description="number of linear finite elements (or give element_length)")
+    element_length: float | None = Field(
+        None, gt=0, exclude=True,
+        description="target element length [m]: elements = ceil(length / element_length) (or give elements)")
 
     @model_validator(mode="after")
     def _radii(self) -> SectionConfig:
@@ -94,6 +111,27 @@ class SectionConfig(_Frozen):
             raise ValueError(
                 f"r_inner = {self.r_inner} m must be smaller than r_outer = {self.r_outer} m "
                 f"(valid range: 0 <= r_inner < r_outer)"
+            )
+        if self.elements is not None and self.element_length is not None:
+            raise ValueError(
+                f"elements = {self.elements} and element_length = {self.element_length} m are both given; "
+                f"give exactly one of elements (a count, 1 to {MAX_SECTION_ELEMENTS}) and element_length "
+                f"(a target element length [m], > 0)"
+            )
+        if self.element_length is not None:
+            # a relative tolerance keeps an exact division exact (1000 m / 20 m is 50, not 51)
+            n = max(1, math.ceil(self.length / self.element_length * (1.0 - 1e-12)))
+            if n > MAX_SECTION_ELEMENTS:
+                raise ValueError(
+                    f"element_length = {self.element_length} m gives {n} elements over length = {self.length} m "
+                    f"(valid range: element_length >= length / {MAX_SECTION_ELEMENTS} = "
+                    f"{self.length / MAX_SECTION_ELEMENTS:.4g} m)"
+                )
+            object.__setattr__(self, "elements", n)
+        elif self.elements is None:
+            raise ValueError(
+                "neither elements nor element_length is given; give exactly one of elements (a count, "
+                f"1 to {MAX_SECTION_ELEMENTS}) and element_length (a target element length [m], > 0)"
             )
         return self
 
@@ -186,10 +224,24 @@ class TopDriveConfig(_Frozen):
     torque_limit: float = Field(60e3, gt=0, description="motor torque limit, both signs [N m]")
 
 
-class NumericsConfig(_Frozen):
-    """Time integration (see :mod:`drill_env.integrator` for the scheme)."""
+# ``numerics.dt: auto`` resolves to AUTO_DT_INTERVAL / k with the smallest whole k >= 1 that is
+# stable: the control interval of the env (control_dt) and the sampling interval of simulate and the
+# sweeps (sample_dt) are 0.01 s by default, and any step of this form divides both exactly.
+AUTO_DT_INTERVAL = 0.01  # [s]
+MAX_DT = 0.1  # [s], the largest step a configuration may give
 
-    dt: float = Field(2e-3, gt=0, le=0.1, description="integration step [s]")
+
+class NumericsConfig(_Frozen):
+    """Time integration (see :mod:`drill_env.integrator` for the scheme).
+
+    ``dt`` is a step in seconds or ``"auto"``: the largest stable step (``stability_safety`` × the
+    critical step) of the form ``AUTO_DT_INTERVAL / k`` (k = 1, 2, ...; AUTO_DT_INTERVAL = 0.01 s,
+    the default control and sample interval). It is resolved when the whole configuration is
+    validated, so ``cfg.numerics.dt`` is always a float, and :meth:`DrillConfig.to_dict` writes the
+    resolved step.
+    """
+
+    dt: float | str = Field(2e-3, description=f"integration step [s] (0 < dt <= {MAX_DT:g}), or 'auto'")
     history_points_per_blade: int = Field(
         256, ge=8, le=65536, description="rock-surface grid points per blade spacing 2π/n"
     )
@@ -199,6 +251,25 @@ class NumericsConfig(_Frozen):
     stability_safety: float = Field(
         0.95, gt=0, le=1.0, description="largest allowed dt as a fraction of the critical step"
     )
+
+    @field_validator("dt", mode="before")
+    @classmethod
+    def _dt(cls, v: Any) -> Any:
+        if isinstance(v, (bool, np.bool_)):
+            raise ValueError("a number is needed, not a boolean")
+        if isinstance(v, str):
+            if v.strip().lower() == "auto":
+                return "auto"
+            try:
+                v = float(v)  # YAML reads 2e-3 (no dot) as a string
+            except ValueError:
+                raise ValueError(f"must be a step in seconds (0 < dt <= {MAX_DT:g}) or 'auto'") from None
+        if isinstance(v, (int, float, np.integer, np.floating)):
+            v = float(v)
+            if not (math.isfinite(v) and 0.0 < v <= MAX_DT):
+                raise ValueError(f"must be a step in seconds or 'auto'; got {v!r} (valid range: > 0 and <= {MAX_DT:g}, or 'auto')")
+            return v
+        raise ValueError(f"must be a step in seconds (0 < dt <= {MAX_DT:g}) or 'auto'")
 
 
 class OperationConfig(_Frozen):
@@ -248,6 +319,8 @@ class DrillConfig(_Frozen):
         # the explicit integrator's stability limit (computed from the assembled mesh)
         dt_crit = critical_time_step(self)
         limit = self.numerics.stability_safety * dt_crit
+        if self.numerics.dt == "auto":
+            object.__setattr__(self, "numerics", self.numerics.model_copy(update={"dt": auto_time_step(limit)}))
         if self.numerics.dt > limit:
             raise ValueError(
                 f"numerics.dt = {self.numerics.dt:g} s is above the explicit integrator's stability "
@@ -277,6 +350,19 @@ class DrillConfig(_Frozen):
         """A new validated configuration with nested overrides (``numerics={"dt": 1e-3}`` or
         ``**{"numerics.dt": 1e-3}``)."""
         return make_config(self.to_dict(), **overrides)
+
+
+def auto_time_step(limit: float, interval: float = AUTO_DT_INTERVAL) -> float:
+    """``interval / k`` with the smallest whole ``k >= 1`` that does not exceed ``limit`` [s]
+    (``numerics.dt: auto``; ``limit`` = stability_safety × critical step)."""
+    if limit >= interval:  # also an infinite limit (no wave to resolve)
+        return float(interval)
+    k = max(1, math.ceil(interval / limit))
+    while k > 1 and interval / (k - 1) <= limit:  # rounding of the ceil
+        k -= 1
+    while interval / k > limit:
+        k += 1
+    return interval / k
 
 
 _OPS = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
