@@ -90,9 +90,9 @@ class SectionConfig(_Frozen):
     The mesh is given either as a count, ``elements``, or as a target element length,
     ``element_length`` [m] (exactly one of the two): ``elements = ceil(length / element_length)``,
     at least 1, so no element is longer than the target. The count is resolved when the
-    configuration is built; ``elements`` then always holds it, and :meth:`DrillConfig.to_dict`
-    writes the resolved count (not ``element_length``), so a dumped configuration reproduces the
-    same mesh (see docs/WELLS.md).
+    configuration is built; ``elements`` then always holds it (``element_length`` is None once
+    resolved), and :meth:`DrillConfig.to_dict` writes the resolved count, so a dumped configuration
+    reproduces the same mesh and equals the one it came from (see docs/WELLS.md).
     """
 
     name: str = "section"
@@ -127,7 +127,9 @@ class SectionConfig(_Frozen):
                     f"(valid range: element_length >= length / {MAX_SECTION_ELEMENTS} = "
                     f"{self.length / MAX_SECTION_ELEMENTS:.4g} m)"
                 )
+            # the configuration is what is simulated: it keeps the count, not the target
             object.__setattr__(self, "elements", n)
+            object.__setattr__(self, "element_length", None)
         elif self.elements is None:
             raise ValueError(
                 "neither elements nor element_length is given; give exactly one of elements (a count, "

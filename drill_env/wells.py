@@ -1,0 +1,475 @@
+"""Wells: tables of standard tubulars and bits, and a generator of physically consistent vertical wells.
+
+:func:`draw_well` draws a vertical well (drill pipe above a string of drill collars, a drag bit
+that fits the collars, rock and interface, damping, optional mud) from documented ranges, meshes
+it by element length with ``numerics.dt: auto``, and picks a nominal operating point (rig speed,
+weight-on-bit) at which the string develops torsional stick-slip under constant set-points within
+a warm-up horizon (the criterion of the Gymnasium env's warm-up, replicated in
+:func:`warmup_check`). Draws that never stick are redrawn, and :func:`well_statistics` reports the
+share. Every random number comes from the ``rng`` argument, so a seed gives the same well bit for
+bit. docs/WELLS.md describes the ranges, the regimes and the measured statistics.
+
+Sizes (the catalogue ``configs/wells/`` uses the same tables):
+
+- drill pipe: API Spec 5DP / API RP 7G nominal sizes, outer diameter and nominal weight, from which
+  the wall thickness and the inner diameter follow (:data:`PIPES`). The model uses the pipe body;
+  tool joints are left out (the string density, 8000 kg/m³ rather than 7850, partly stands for
+  their mass);
+- drill collars: API Spec 7-1 standard drill-collar sizes, outer diameter × bore (:data:`COLLARS`);
+- bits: standard roller-cone / PDC bit diameters and the collar sizes they are run on
+  (:data:`BITS_FOR_COLLAR`), and which collars go under which pipe (:data:`COLLARS_FOR_PIPE`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import integrator as ig
+from .config import ConfigError, DrillConfig, make_config
+from .constants import wear_flat_threshold
+from .fem import build_model, natural_frequencies, steady_state
+from .system import DrillSystem
+from .units import rpm_to_rad
+
+__all__ = [
+    "INCH",
+    "Pipe",
+    "Collar",
+    "PIPES",
+    "COLLARS",
+    "BITS_FOR_COLLAR",
+    "COLLARS_FOR_PIPE",
+    "DEFAULT_RANGES",
+    "ELEMENT_LENGTH",
+    "WARMUP_HORIZON",
+    "Well",
+    "WarmupResult",
+    "draw_well",
+    "find_operating_point",
+    "classify",
+    "well_statistics",
+    "warmup_check",
+    "well_summary",
+    "torsional_frequencies",
+    "REGIMES",
+]
+
+INCH = 0.0254  # [m]
+
+
+@dataclass(frozen=True)
+class Pipe:
+    """A drill-pipe size: nominal outer diameter [in], nominal weight [lb/ft], wall thickness [in]
+    (API Spec 5DP / RP 7G); the inner diameter follows."""
+
+    name: str
+    od_in: float
+    weight_lb_ft: float
+    wall_in: float
+
+    @property
+    def id_in(self) -> float:
+        return self.od_in - 2.0 * self.wall_in
+
+    @property
+    def r_outer(self) -> float:
+        return 0.5 * self.od_in * INCH
+
+    @property
+    def r_inner(self) -> float:
+        return 0.5 * self.id_in * INCH
+
+
+@dataclass(frozen=True)
+class Collar:
+    """A drill-collar size: outer diameter × bore [in] (API Spec 7-1)."""
+
+    name: str
+    od_in: float
+    id_in: float
+
+    @property
+    def r_outer(self) -> float:
+        return 0.5 * self.od_in * INCH
+
+    @property
+    def r_inner(self) -> float:
+        return 0.5 * self.id_in * INCH
+
+
+# API Spec 5DP / RP 7G: OD, nominal weight, wall -> ID. 4" 14.00: ID 3.340" (84.84 mm);
+# 5" 19.50: ID 4.276" (108.6 mm); 5½" 21.90: ID 4.778" (121.4 mm).
+PIPES: dict[str, Pipe] = {
+    p.name: p
+    for p in (
+        Pipe('3-1/2" 13.30', 3.5, 13.30, 0.368),
+        Pipe('4" 14.00', 4.0, 14.00, 0.330),
+        Pipe('4-1/2" 16.60', 4.5, 16.60, 0.337),
+        Pipe('5" 19.50', 5.0, 19.50, 0.362),
+        Pipe('5" 25.60', 5.0, 25.60, 0.500),
+        Pipe('5-1/2" 21.90', 5.5, 21.90, 0.361),
+        Pipe('5-1/2" 24.70', 5.5, 24.70, 0.415),
+    )
+}
+
+# API Spec 7-1 standard drill-collar sizes, OD x bore
+COLLARS: dict[str, Collar] = {
+    c.name: c
+    for c in (
+        Collar('4-3/4" x 2-1/4"', 4.75, 2.25),
+        Collar('6" x 2-1/4"', 6.0, 2.25),
+        Collar('6-1/4" x 2-1/4"', 6.25, 2.25),
+        Collar('6-1/2" x 2-13/16"', 6.5, 2.8125),
+        Collar('7" x 2-1/4"', 7.0, 2.25),
+        Collar('8" x 2-13/16"', 8.0, 2.8125),
+        Collar('9" x 2-13/16"', 9.0, 2.8125),
+        Collar('9-1/2" x 3"', 9.5, 3.0),
+    )
+}
+
+# bit diameters [in] run on each collar size (the hole leaves room around the collars)
+BITS_FOR_COLLAR: dict[str, tuple[float, ...]] = {
+    '4-3/4" x 2-1/4"': (5.875, 6.0, 6.125),
+    '6" x 2-1/4"': (7.875, 8.5),
+    '6-1/4" x 2-1/4"': (8.5, 8.75),
+    '6-1/2" x 2-13/16"': (8.5, 8.75),
+    '7" x 2-1/4"': (8.75, 9.875),
+    '8" x 2-13/16"': (9.875, 10.625, 12.25),
+    '9" x 2-13/16"': (12.25,),
+    '9-1/2" x 3"': (12.25, 14.75),
+}
+
+# which collars go under which pipe
+COLLARS_FOR_PIPE: dict[str, tuple[str, ...]] = {
+    '3-1/2" 13.30': ('4-3/4" x 2-1/4"',),
+    '4" 14.00': ('6" x 2-1/4"', '6-1/4" x 2-1/4"', '6-1/2" x 2-13/16"'),
+    '4-1/2" 16.60': ('6-1/4" x 2-1/4"', '6-1/2" x 2-13/16"', '7" x 2-1/4"'),
+    '5" 19.50': ('6-1/2" x 2-13/16"', '7" x 2-1/4"', '8" x 2-13/16"'),
+    '5" 25.60': ('6-1/2" x 2-13/16"', '7" x 2-1/4"', '8" x 2-13/16"'),
+    '5-1/2" 21.90': ('8" x 2-13/16"', '9" x 2-13/16"', '9-1/2" x 3"'),
+    '5-1/2" 24.70': ('8" x 2-13/16"', '9" x 2-13/16"', '9-1/2" x 3"'),
+}
+
+ELEMENT_LENGTH = 20.0  # [m], the generator's target element length (the paper mesh: 20.8 m and 20 m)
+WARMUP_HORIZON = 150.0  # [s], the env's default warmup_max: the first stick must come within it
+REGIMES = ("first_mode", "higher_mode", "bouncing")
+
+# The generator's ranges (uniform unless said otherwise); draw_well(rng, **ranges) overrides any.
+DEFAULT_RANGES: dict[str, Any] = {
+    "depth_m": (1000.0, 6000.0),  # measured = vertical depth of the bit, string length [m]
+    "bha_length_m": (100.0, 300.0),  # length of the drill collars [m]
+    "pipes": tuple(PIPES),  # drill-pipe sizes drawn from (uniformly)
+    "epsilon_mpa": (40.0, 120.0),  # intrinsic specific energy ε [MPa]
+    "sigma_over_epsilon": (0.8, 1.2),  # wear-flat contact strength σ / ε [-]
+    "mu": (0.4, 0.8),  # wear-flat friction coefficient μ [-]
+    "wear_flat_mm": (0.6, 2.0),  # total wear-flat length ℓ [mm]
+    "zeta": (0.5, 0.7),  # cutting-force inclination ζ [-]
+    "beta_torsional": (5e-5, 2e-4),  # torsional stiffness-proportional damping β_t [s]
+    "beta_axial": (2.5e-4, 1e-3),  # axial stiffness-proportional damping β_a [s]
+    "mud_probability": 0.5,  # share of wells drilled with mud (buoyancy); the others dry, as the paper
+    "mud_density": (1000.0, 1600.0),  # [kg/m³] when there is mud
+    "rpm": (30.0, 120.0),  # nominal rig speed [rev/min]
+    "wob_factor": (1.3, 2.2),  # nominal weight-on-bit as a multiple of the wear-flat threshold W_fs
+    "high_weight_share": 0.2,  # share of draws that look for a high-weight regime
+    "high_wob_factor": (2.2, 3.5),  # weight-on-bit / W_fs of those draws
+    "perturbation": (0.3, 0.6),  # warm-up perturbation κ: bit twist κ Ω_0 / ω_1 [rad] (ω_1 = 2π f_1)
+    "operating_point_attempts": 6,  # operating points tried per well before the well is redrawn
+    "horizon_s": WARMUP_HORIZON,  # the first stick must come within it [s]
+    "element_length": ELEMENT_LENGTH,  # [m]
+}
+
+
+def torsional_frequencies(cfg: DrillConfig, count: int = 4) -> np.ndarray:
+    """The first ``count`` torsional natural frequencies [Hz] with the top held (rig angle fixed),
+    consistent mass (:func:`drill_env.fem.natural_frequencies`)."""
+    return natural_frequencies(cfg.replace(top={"mode": "imposed"}), mass="consistent")["torsional_hz"][:count]
+
+
+def well_summary(cfg: DrillConfig, rpm: float | None = None, wob_kn: float | None = None) -> dict[str, float]:
+    """The numbers a well file's header documents: length, first torsional frequencies (top held),
+    the step ``dt``, the mesh, and steady drilling at the operating point (default: the
+    configuration's ``operation``)."""
+    rpm = cfg.operation.rpm if rpm is None else rpm
+    wob_kn = cfg.operation.wob_kn if wob_kn is None else wob_kn
+    f = torsional_frequencies(cfg, 2)
+    st = steady_state(build_model(cfg), wob_kn * 1e3, rpm_to_rad(rpm))
+    return {
+        "length_m": float(cfg.string.length),
+        "elements": int(sum(s.elements for s in cfg.string.sections)),
+        "dt": float(cfg.numerics.dt),
+        "f1_hz": float(f[0]),
+        "f2_hz": float(f[1]),
+        "rpm": float(rpm),
+        "wob_kn": float(wob_kn),
+        "W_fs_kn": wear_flat_threshold(cfg.bit.radius, cfg.bit.wear_flat_length, cfg.rock.sigma) / 1e3,
+        "string_weight_kn": cfg.string_weight / 1e3,
+        "depth_of_cut_mm": st.depth_of_cut * 1e3,
+        "tob_knm": st.tob / 1e3,
+        "rop_m_per_h": st.rop * 3600.0,
+        "hook_load_kn": st.hook_load / 1e3,
+    }
+
+
+@dataclass(frozen=True)
+class WarmupResult:
+    """A warm-up at constant set-points (:func:`warmup_check`)."""
+
+    first_stick_s: float | None  # time of the first torsional stick [s], None if none within the horizon
+    lifted_before_stick: bool  # the bit left the rock before it first stuck
+    settle_stuck_fraction: float  # stuck fraction over the settle window after the first stick
+    off_bottom_fraction: float  # fraction of the settle window off bottom
+    dominant_hz: float  # dominant frequency of the bit speed over the settle window [Hz]
+    simulated_s: float  # simulated time [s]
+
+    @property
+    def sticks(self) -> bool:
+        """Torsional stick-slip developed: a first stick within the horizon, and sticks again after it."""
+        return self.first_stick_s is not None and self.settle_stuck_fraction > 0.0
+
+
+def warmup_check(cfg: DrillConfig, rpm: float, wob_kn: float, perturbation: float, horizon: float = WARMUP_HORIZON,
+                 settle: float | None = None, stop_on_lift: bool = True, f1_hz: float | None = None) -> WarmupResult:
+    """Simulate steady drilling at ``rpm`` and ``wob_kn`` plus a first-mode perturbation of
+    ``perturbation`` rad at the bit, with the configured rig (the generator uses the env's default:
+    a top drive with the stiff PI loop), as the env's warm-up does: 1 s chunks until the first
+    torsional stick or ``horizon``, stopping at a lift-off when ``stop_on_lift`` (the env redraws such
+    a warm-up). After a first stick it runs a settle window (default ``max(20 s, 6/f_1)``) sampled
+    every 0.05 s for the regime: stuck and off-bottom fractions and the dominant bit-speed frequency.
+    """
+    s = DrillSystem(cfg)
+    omega = rpm_to_rad(rpm)
+    st = s.reset_steady(wob_kn * 1e3, omega, perturbation)
+    chunk = int(round(1.0 / s.dt))
+    lifted = False
+    t_stick = None
+    while s.time < horizon - 1e-9:
+        s.advance(chunk, omega, st.hook_load)
+        if s.acc[ig.A_OFF_BOTTOM] > 0:
+            lifted = True
+            if stop_on_lift:
+                break
+        if s.acc[ig.A_STUCK] > 0:
+            t_stick = s.time
+            break
+    if t_stick is None:
+        return WarmupResult(None, lifted, 0.0, 0.0, math.nan, s.time)
+    if settle is None:
+        f1 = f1_hz if f1_hz is not None else float(torsional_frequencies(cfg, 1)[0])
+        settle = max(20.0, 6.0 / f1)
+    every = max(1, int(round(0.05 / s.dt)))
+    n = int(round(settle / s.dt)) // every * every
+    out = np.zeros((n // every, ig.N_CHANNELS))
+    s.advance(n, omega, st.hook_load, out=out, out_every=every)
+    steps = max(s.acc[ig.A_STEPS], 1.0)
+    w = out[:, ig.C["bit_omega"]]
+    w = (w - w.mean()) * np.hanning(w.size)
+    spec = np.abs(np.fft.rfft(w))
+    freq = np.fft.rfftfreq(w.size, every * s.dt)
+    f_dom = float(freq[1 + int(np.argmax(spec[1:]))]) if w.size > 2 else math.nan
+    return WarmupResult(float(t_stick), lifted, float(s.acc[ig.A_STUCK] / steps), float(s.acc[ig.A_OFF_BOTTOM] / steps),
+                        f_dom, s.time)
+
+
+def classify(result: WarmupResult, f1: float, f2: float, off_bottom_threshold: float = 0.01) -> str:
+    """The regime of a warm-up that stuck: ``bouncing`` if the bit spends more than 1 % of the settle
+    window off bottom, ``higher_mode`` if the bit speed's dominant frequency is nearer the second
+    torsional mode than the first (above their geometric mean), ``first_mode`` otherwise."""
+    if result.off_bottom_fraction > off_bottom_threshold:
+        return "bouncing"
+    if result.dominant_hz > math.sqrt(f1 * f2):
+        return "higher_mode"
+    return "first_mode"
+
+
+@dataclass(frozen=True)
+class Well:
+    """A drawn well: its configuration, nominal operating point, regime and description."""
+
+    config: DrillConfig
+    rpm: float  # nominal rig speed [rev/min]
+    wob_kn: float  # nominal weight-on-bit [kN]
+    perturbation: float  # warm-up perturbation [rad at the bit] at which it stuck
+    regime: str  # one of REGIMES
+    description: dict[str, Any] = field(default_factory=dict)  # length_m and the rest
+
+    @property
+    def length_m(self) -> float:
+        return float(self.config.string.length)
+
+
+def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
+    return float(r[0] + (r[1] - r[0]) * rng.random())
+
+
+def _check_ranges(ranges: dict[str, Any]) -> dict[str, Any]:
+    unknown = set(ranges) - set(DEFAULT_RANGES)
+    if unknown:
+        raise ConfigError(f"unknown well-generator range(s) {sorted(unknown)} (valid: {', '.join(DEFAULT_RANGES)})")
+    r = {**DEFAULT_RANGES, **ranges}
+    for key, val in r.items():
+        default = DEFAULT_RANGES[key]
+        if isinstance(default, tuple) and default and isinstance(default[0], float):
+            lo, hi = val
+            if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+                raise ConfigError(f"well-generator range {key} = {val!r} must be a (low, high) pair with 0 <= low <= high")
+    lo, hi = r["depth_m"]
+    if lo < r["bha_length_m"][1] + 100.0:
+        raise ConfigError(f"depth_m = {r['depth_m']!r} must start at least 100 m below the longest BHA "
+                          f"(bha_length_m = {r['bha_length_m']!r})")
+    for p in r["pipes"]:
+        if p not in PIPES:
+            raise ConfigError(f"pipe {p!r} is not in the table (valid: {', '.join(PIPES)})")
+    return r
+
+
+def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConfig, dict[str, Any]]:
+    """A well's configuration (no operating point yet) from the ranges."""
+    length = _u(rng, r["depth_m"])
+    bha = _u(rng, r["bha_length_m"])
+    pipe = PIPES[r["pipes"][int(rng.integers(len(r["pipes"])))]]
+    collars = COLLARS_FOR_PIPE[pipe.name]
+    collar = COLLARS[collars[int(rng.integers(len(collars)))]]
+    bits = BITS_FOR_COLLAR[collar.name]
+    bit_in = bits[int(rng.integers(len(bits)))]
+    eps = _u(rng, r["epsilon_mpa"]) * 1e6
+    sigma = eps * _u(rng, r["sigma_over_epsilon"])
+    mu = _u(rng, r["mu"])
+    wf = _u(rng, r["wear_flat_mm"]) * 1e-3
+    zeta = _u(rng, r["zeta"])
+    bt = _u(rng, r["beta_torsional"])
+    ba = _u(rng, r["beta_axial"])
+    mud = rng.random() < r["mud_probability"]
+    rho_mud = _u(rng, r["mud_density"]) if mud else 0.0
+    el = float(r["element_length"])
+    data = {
+        "string": {"sections": [
+            {"name": "drill_pipe", "length": length - bha, "r_outer": pipe.r_outer, "r_inner": pipe.r_inner, "element_length": el},
+            {"name": "drill_collars", "length": bha, "r_outer": collar.r_outer, "r_inner": collar.r_inner, "element_length": el},
+        ]},
+        "bit": {"radius": 0.5 * bit_in * INCH, "wear_flat_length": wf},
+        "rock": {"epsilon": eps, "sigma": sigma, "mu": mu, "zeta": zeta},
+        "damping": {"beta_torsional": bt, "beta_axial": ba},
+        "top": {"mode": "top_drive"},
+        "numerics": {"dt": "auto"},
+        # a placeholder operating point the configuration accepts (replaced once one is chosen)
+        "operation": {"mud_density": rho_mud, "wob_kn": 1.5 * eps * 0.5 * bit_in * INCH * wf * (sigma / eps) / 1e3 + 1.0, "rpm": 60.0},
+    }
+    cfg = make_config(data)
+    desc = {
+        "length_m": float(cfg.string.length),
+        "pipe": pipe.name,
+        "pipe_od_mm": pipe.od_in * INCH * 1e3,
+        "pipe_id_mm": pipe.id_in * INCH * 1e3,
+        "collar": collar.name,
+        "bha_length_m": bha,
+        "bit_in": bit_in,
+        "epsilon_mpa": eps / 1e6,
+        "sigma_mpa": sigma / 1e6,
+        "mu": mu,
+        "zeta": zeta,
+        "wear_flat_mm": wf * 1e3,
+        "beta_torsional": bt,
+        "beta_axial": ba,
+        "mud_density": rho_mud,
+        "elements": [s.elements for s in cfg.string.sections],
+        "dt": float(cfg.numerics.dt),
+    }
+    return cfg, desc
+
+
+def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **ranges: Any) -> Well:
+    """Draw a vertical well whose string develops torsional stick-slip at its nominal operating point.
+
+    ``ranges`` override :data:`DEFAULT_RANGES`. A draw picks the string, bit, rock and damping, then
+    up to ``operating_point_attempts`` operating points: a share ``high_weight_share`` of draws look
+    at high weight (``high_wob_factor`` × W_fs, where higher torsional modes take over or the bit
+    bounces), the others at ``wob_factor`` × W_fs; the rig speed from ``rpm``. An operating point is
+    kept if :func:`warmup_check` (top drive, stiff PI, a perturbation ``κ Ω_0/ω_1`` with κ from
+    ``perturbation``) sticks within ``horizon_s`` and sticks again in the settle window; a
+    first-mode draw must not lift off before it sticks (the env's warm-up redraws those). A well
+    with no such point is redrawn.
+    """
+    r = _check_ranges(ranges)
+    stats = _stats if _stats is not None else {}
+    while True:
+        cfg, desc = _draw_string(rng, r)
+        high = bool(rng.random() < r["high_weight_share"])
+        well = _operating_point(rng, cfg, desc, high, r, stats)
+        if well is not None:
+            return well
+        stats["redraws"] = stats.get("redraws", 0) + 1
+
+
+def find_operating_point(cfg: DrillConfig, rng: np.random.Generator, high_weight: bool = False, **ranges: Any) -> Well | None:
+    """The generator's search for a nominal operating point on a given well (``cfg``; its rig is
+    replaced by the top drive with the stiff PI loop): a :class:`Well`, or None if none of
+    ``operating_point_attempts`` points sticks."""
+    r = _check_ranges(ranges)
+    cfg = cfg.replace(top={"mode": "top_drive", "kp": None, "ki": None})
+    desc = {"length_m": float(cfg.string.length)}
+    return _operating_point(rng, cfg, desc, high_weight, r, {})
+
+
+def _operating_point(rng: np.random.Generator, cfg: DrillConfig, desc: dict[str, Any], high: bool, r: dict[str, Any],
+                     stats: dict[str, Any]) -> Well | None:
+    f1, f2 = (float(x) for x in torsional_frequencies(cfg, 2))
+    W_fs = wear_flat_threshold(cfg.bit.radius, cfg.bit.wear_flat_length, cfg.rock.sigma)
+    for _ in range(int(r["operating_point_attempts"])):
+        rpm = _u(rng, r["rpm"])
+        wob = W_fs * _u(rng, r["high_wob_factor"] if high else r["wob_factor"])
+        kappa = _u(rng, r["perturbation"])
+        stats["operating_points"] = stats.get("operating_points", 0) + 1
+        if wob >= 0.9 * cfg.string_weight:
+            continue
+        omega = rpm_to_rad(rpm)
+        pert = kappa * omega / (2.0 * math.pi * f1)
+        res = warmup_check(cfg, rpm, wob / 1e3, pert, horizon=r["horizon_s"], stop_on_lift=not high, f1_hz=f1)
+        if not res.sticks:
+            continue
+        regime = classify(res, f1, f2)
+        cfg = cfg.replace(operation={"rpm": rpm, "wob_kn": wob / 1e3})
+        summ = well_summary(cfg)
+        desc = {**desc,
+                "f1_hz": f1,
+                "f2_hz": f2,
+                "W_fs_kn": W_fs / 1e3,
+                "string_weight_kn": cfg.string_weight / 1e3,
+                "steady_depth_of_cut_mm": summ["depth_of_cut_mm"],
+                "steady_tob_knm": summ["tob_knm"],
+                "steady_rop_m_per_h": summ["rop_m_per_h"],
+                "high_weight": high,
+                "first_stick_s": res.first_stick_s,
+                "dominant_hz": res.dominant_hz,
+                "off_bottom_fraction": res.off_bottom_fraction,
+                "stuck_fraction": res.settle_stuck_fraction}
+        return Well(cfg, rpm, wob / 1e3, pert, regime, desc)
+    return None
+
+
+def well_statistics(n: int, seed: int = 0, **ranges: Any) -> dict[str, Any]:
+    """Draw ``n`` wells from ``np.random.default_rng(seed)`` and return the statistics: draws per
+    second, the share of drawn wells redrawn because no operating point stuck, the operating points
+    tried per well, the share of each regime, and the wells."""
+    rng = np.random.default_rng(seed)
+    stats: dict[str, Any] = {}
+    t0 = time.perf_counter()
+    wells = [draw_well(rng, _stats=stats, **ranges) for _ in range(n)]
+    wall = time.perf_counter() - t0
+    redraws = stats.get("redraws", 0)
+    counts = {k: sum(w.regime == k for w in wells) for k in REGIMES}
+    return {
+        "wells": wells,
+        "n": n,
+        "seconds": wall,
+        "draws_per_s": n / wall if wall > 0 else math.inf,
+        "redraws": redraws,
+        "redraw_share": redraws / (n + redraws) if n + redraws else 0.0,
+        "operating_points_per_well": stats.get("operating_points", 0) / max(n, 1),
+        "regime_shares": {k: v / max(n, 1) for k, v in counts.items()},
+        "high_weight_share": sum(bool(w.description["high_weight"]) for w in wells) / max(n, 1),
+    }
