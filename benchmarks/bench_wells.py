@@ -9,7 +9,7 @@ well and the share of each regime.
 
 from __future__ import annotations
 
-import sys
+import argparse
 
 import numpy as np
 
@@ -17,8 +17,13 @@ from drill_env.wells import draw_well, well_statistics
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 100
-    seed = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("n", nargs="?", type=int, default=100, help="wells to draw")
+    p.add_argument("seed", nargs="?", type=int, default=0, help="seed of np.random.default_rng")
+    args = p.parse_args()
+    n, seed = args.n, args.seed
+    if n < 1:
+        p.error(f"N = {n} must be >= 1")
     draw_well(np.random.default_rng(seed + 1))  # compile / load the kernels outside the timing
     s = well_statistics(n, seed=seed)
     print(f"{n} wells in {s['seconds']:.1f} s: {s['draws_per_s']:.2f} draws/s ({1e3 / s['draws_per_s']:.0f} ms per well)")
