@@ -42,4 +42,7 @@ def configure() -> str:
         base = os.path.dirname(os.path.normpath(base))  # already configured (a re-import)
     path = os.path.join(base, "drill_env-" + kernel_source_hash())
     numba.config.CACHE_DIR = path
+    # numba re-reads its configuration from the environment whenever a NUMBA_* variable changes,
+    # and child processes read it afresh: the environment must say the same
+    os.environ["NUMBA_CACHE_DIR"] = path
     return path

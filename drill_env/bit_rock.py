@@ -160,8 +160,8 @@ def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
     blade left (``pending`` is the blade's own, just-made cut). Forward over a grid point ``j`` the
     blade cuts the surface down to the bit depth at that moment (interpolated over the step) where
     it is below the surface: ``s_j ← max(s_j, U)`` (depth positive downward; a bit above the surface,
-    ``d < 0``, cuts nothing). Backwards it cuts nothing: leaving a cell backwards only makes its
-    pending cut final.
+    ``d < 0``, cuts nothing). Backwards it cuts nothing: turning back makes the pending cut final
+    at once, so the blade then sits over its own cut whether or not it recrosses a grid point.
     """
     nh = surf.size
     if phi1 > phi0:
@@ -175,13 +175,15 @@ def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
             f = ((k * dphi) - phi0) / (phi1 - phi0)
             pending = u0 + f * (u1 - u0)
     elif phi1 < phi0:
+        # turning back, the blade is over its own cut at once: make the pending cut final now
+        # (not only when it crosses the grid point), so the depth of cut does not jump later
+        j = int(k) % nh
+        if j < 0:
+            j += nh
+        if pending > surf[j]:
+            surf[j] = pending
+        pending = -np.inf
         while k * dphi > phi1:
-            j = int(k) % nh
-            if j < 0:
-                j += nh
-            if pending > surf[j]:
-                surf[j] = pending
-            pending = -np.inf
             k -= 1.0
     return k, pending
 

@@ -473,7 +473,7 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         _chain_forces(kt, ct, drt, ft, pt, wt, st, ft_loc)
         e_damp = _damping_power(ca, dra, va, ct, drt, wt) if track else 0.0
         t_surf = -st[0]  # surface (pipe) torque: the torque carried by the top element
-        w_top, t_mot, sc[S_PI_INT], sc[S_T_LP] = _top_boundary(top, sc[S_PI_INT], sc[S_T_LP], om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
+        w_top, t_mot, pi_int, t_lp = _top_boundary(top, sc[S_PI_INT], sc[S_T_LP], om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
         backward = wt[jb] < 0.0
         # free velocities (the top node's comes from the top boundary), then the bit law
         _kick(va, ia, fa_loc, 0)
@@ -490,6 +490,8 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
             sc[S_REGIME] = BOUNCE
             sc[S_DOC] = d
             break
+        sc[S_PI_INT] = pi_int  # the drive's states advance only with a step that is taken
+        sc[S_T_LP] = t_lp
         va[ib] = V
         wt[jb] = Om
         wt[0] = w_top

@@ -149,7 +149,7 @@ class DrillStringVectorEnv(VectorEnv):
         terminated = codes == 1
         self._elapsed += 1
         if self.max_episode_steps is not None:
-            truncated = (self._elapsed >= self.max_episode_steps) & ~terminated
+            truncated = self._elapsed >= self.max_episode_steps  # as Gymnasium's TimeLimit: both may be set
         else:
             truncated = np.zeros(self.num_envs, bool)
         infos: dict[str, Any] = {k: tm[:, j].copy() for j, k in enumerate(_TERM_KEYS)}

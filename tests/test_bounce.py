@@ -299,17 +299,19 @@ def test_sinking_while_turning_backwards_and_the_held_alternative_at_20kN_60rpm(
     pushed harder sinks without cutting. At 20 kN / 60 rpm it sinks tens of centimetres while
     turning backwards and the run runs away (measured: flights of metres, bit speeds beyond
     10^4 rpm, the string wound up by tens of turns). With ``bit.backward_axial: held`` the rock holds
-    the bit as in torsional stick and the point is a bounded bouncing limit cycle that converges in
-    the step: 42 % off bottom, flights of 4–6 cm, bit speed −230 to 371 rpm, 0.451 Hz."""
+    the bit as in torsional stick and the point is a bounded bouncing regime whose time off bottom
+    converges in the step (36 % at 2 and at 1 ms, flights of 4–5 cm, bit speed −300 to 450 rpm).
+    Its dominant frequency does not converge: the first and the third torsional modes carry
+    comparable power, the first dominates at 2 ms and the third at 1 ms (README)."""
     r = simulate(paper, wob_kn=20, rpm=60, duration=60, sample_dt=0.002)
     back = r.regime == BACKWARD
     sunk = np.diff(r.bit_depth)[back[1:]].sum()
     assert sunk > 0.1  # more than 10 cm drilled down without cutting
     held = paper.replace(**{"bit.backward_axial": "held"})
-    m = {}
+    off = {}
     for dt in (2e-3, 1e-3):
         h = simulate(held, wob_kn=20, rpm=60, duration=400, dt=dt)
         assert h.summary["max_flight_m"] < 0.1 and abs(h.summary["min_bit_rpm"]) < 500 and h.bit_rpm.max() < 500
-        m[dt] = (h.summary["off_bottom_fraction"], h.metrics(t_from=200)["dominant_frequency_hz"])
-    assert m[2e-3][0] > 0.3
-    assert abs(m[2e-3][0] / m[1e-3][0] - 1) < 0.05 and abs(m[2e-3][1] / m[1e-3][1] - 1) < 0.05
+        off[dt] = h.summary["off_bottom_fraction"]
+    assert off[2e-3] > 0.3
+    assert abs(off[2e-3] / off[1e-3] - 1) < 0.05

@@ -263,6 +263,7 @@ class Physics:
                 if lifted:
                     # no redraw left: start from steady drilling with the last draw instead
                     st = s.reset_steady(wob, omega, ecfg.steady_perturbation)
+                    draw["perturbation"] = float(ecfg.steady_perturbation)  # what the episode starts from
                     status = "bounced; steady start"
                 else:
                     status = "no stick"

@@ -86,12 +86,8 @@ fingerprint), :mod:`~drill_env.sweep.core` (:func:`sweep`), :mod:`~drill_env.swe
 command line); the maps are drawn by :func:`drill_env.plotting.plot_sweep`.
 """
 
-import os
-import tempfile
-
-# numba's on-disk cache must be writable in every worker (spawned processes and Ray workers
-# inherit this environment; the kernels are imported lazily, after this line)
-os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "drill_env_numba_cache"))
+# numba's on-disk cache is set by ``import drill_env`` (drill_env._numba_cache: a directory keyed on
+# the kernel sources, exported in NUMBA_CACHE_DIR so that spawned processes and Ray workers share it)
 
 from ..plotting import BOUNCED_COLOR, OFF_BOTTOM_LEVELS, STALLED_COLOR, plot_sweep
 from .cells import (
