@@ -188,9 +188,9 @@ def test_z_torque_halves_the_stick_slip_index_without_costing_rop():
     """Issue 3: a Z-torque controller lowers the stick-slip index by >= 50 % against constant
     set-points on the default scenarios without lowering the mean ROP by more than 10 %.
     20 paired episodes (seeds 0-19). Since episodes drill on through bit bounce (drill-env 0.2),
-    plain Z-torque bounces in 6 of 20 and the bouncing episodes' bit speed swings (-58 to 179 rpm)
-    raise its mean index to 1.48; Z-torque that backs the weight off by half the band keeps off
-    the bouncing limit: measured 1.051 -> 0.175 (-83 %), ROP 6.73 -> 6.33 m/h (-6 %)."""
+    plain Z-torque bounces in 6 of 20 and the bouncing episodes' bit speed swings keep its mean
+    index at 0.57 (-46 %, a wide interval); Z-torque that backs the weight off by half the band
+    keeps off the bouncing limit: measured 1.055 -> 0.175 (-83 %), ROP 6.74 -> 6.33 m/h (-6 %)."""
     ev = evaluate([controller_entry("constant"), controller_entry("z_torque_backoff")], episodes=20, seed=0, progress=False)
     s = ev.summary()
     c, z = s["constant"], s["z_torque_backoff"]
