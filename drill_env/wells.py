@@ -31,7 +31,7 @@ import numpy as np
 
 from . import integrator as ig
 from .config import ConfigError, DrillConfig, make_config
-from .constants import wear_flat_threshold
+from .constants import derived_constants, wear_flat_threshold
 from .fem import build_model, natural_frequencies, steady_state
 from .system import DrillSystem
 from .units import rpm_to_rad
@@ -56,6 +56,8 @@ __all__ = [
     "warmup_check",
     "well_summary",
     "torsional_frequencies",
+    "well_context",
+    "describe_config",
     "REGIMES",
 ]
 
@@ -188,6 +190,73 @@ def torsional_frequencies(cfg: DrillConfig, count: int = 4) -> np.ndarray:
     """The first ``count`` torsional natural frequencies [Hz] with the top held (rig angle fixed),
     consistent mass (:func:`drill_env.fem.natural_frequencies`)."""
     return natural_frequencies(cfg.replace(top={"mode": "imposed"}), mass="consistent")["torsional_hz"][:count]
+
+
+def well_context(cfg: DrillConfig, f1_hz: float | None = None) -> dict[str, float]:
+    """The physical values of the env's well-context observation entries (``drill_env.envs.spec``,
+    rows ``well_*``; SI units): string length [m], drill-pipe torsional impedance ``ζ_p = J_p √(G ρ)``
+    [N m s/rad], first torsional natural frequency of the finite-element string with the top held
+    [Hz] (consistent mass, whatever the env's ``model``), weight of the BHA in air ``ρ A_b L_b g``
+    [N] and bit radius [m]. ``f1_hz`` spares the eigenvalue problem when it is known."""
+    c = derived_constants(cfg)
+    if f1_hz is None:
+        f1_hz = float(natural_frequencies(cfg.replace(top={"mode": "imposed"}), mass="consistent", kind="fe")["torsional_hz"][0])
+    return {
+        "well_length": float(cfg.string.length),
+        "well_pipe_impedance": float(c.zeta_p),
+        "well_f1": float(f1_hz),
+        "well_bha_weight": float(c.M_b * cfg.operation.gravity),
+        "well_bit_radius": float(cfg.bit.radius),
+    }
+
+
+def _size_name(table: dict[str, Any], r_outer: float, r_inner: float) -> str | None:
+    """The name of the table's size with these radii (to 0.1 mm), or None."""
+    for name, x in table.items():
+        if abs(x.r_outer - r_outer) < 1e-4 and abs(x.r_inner - r_inner) < 1e-4:
+            return name
+    return None
+
+
+def describe_config(cfg: DrillConfig) -> dict[str, Any]:
+    """A description of any configuration's well, with the keys of a drawn :class:`Well`'s
+    ``description`` that a configuration determines (``length_m``, pipe and collar sizes — their
+    names when they are sizes of :data:`PIPES` / :data:`COLLARS`, else None —, BHA length, bit,
+    rock, damping, mud, mesh, ``f1_hz``, ``f2_hz`` (top held), ``W_fs_kn``, ``string_weight_kn``) plus
+    every section, ``zeta_p`` and the BHA weight. The env's ``info["well"]`` of ``DrillString-v0``."""
+    f = natural_frequencies(cfg.replace(top={"mode": "imposed"}), mass="consistent", kind="fe")["torsional_hz"]
+    c = derived_constants(cfg)
+    secs = cfg.string.sections
+    pipe, bha = secs[0], secs[-1]
+    r = cfg.rock
+    return {
+        "length_m": float(cfg.string.length),
+        "sections": [{"name": x.name, "length_m": float(x.length), "od_mm": 2e3 * x.r_outer, "id_mm": 2e3 * x.r_inner,
+                      "elements": int(x.elements)} for x in secs],
+        "pipe": _size_name(PIPES, pipe.r_outer, pipe.r_inner),
+        "pipe_od_mm": 2e3 * pipe.r_outer,
+        "pipe_id_mm": 2e3 * pipe.r_inner,
+        "collar": _size_name(COLLARS, bha.r_outer, bha.r_inner) if len(secs) > 1 else None,
+        "bha_length_m": float(bha.length),
+        "bit_in": 2.0 * cfg.bit.radius / INCH,
+        "bit_radius_m": float(cfg.bit.radius),
+        "epsilon_mpa": r.epsilon / 1e6,
+        "sigma_mpa": r.sigma / 1e6,
+        "mu": float(r.mu),
+        "zeta": float(r.zeta),
+        "wear_flat_mm": cfg.bit.wear_flat_length * 1e3,
+        "beta_torsional": float(cfg.damping.beta_torsional),
+        "beta_axial": float(cfg.damping.beta_axial),
+        "mud_density": float(cfg.operation.mud_density),
+        "elements": [int(x.elements) for x in secs],
+        "dt": float(cfg.numerics.dt),
+        "f1_hz": float(f[0]),
+        "f2_hz": float(f[1]) if f.size > 1 else math.nan,
+        "zeta_p": float(c.zeta_p),
+        "bha_weight_kn": c.M_b * cfg.operation.gravity / 1e3,
+        "W_fs_kn": c.W_fs / 1e3,
+        "string_weight_kn": cfg.string_weight / 1e3,
+    }
 
 
 def well_summary(cfg: DrillConfig, rpm: float | None = None, wob_kn: float | None = None) -> dict[str, float]:

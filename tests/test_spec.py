@@ -32,17 +32,21 @@ LAYOUT = [
     ("bit_speed_max", 10.0), ("wob", 10e3), ("tob", 1000.0), ("depth_of_cut", 1e-3), ("bit_velocity", 0.01),
     ("stuck_fraction", 1.0), ("off_bottom_fraction", 1.0),
 ]
+# the well-context block (drill-env 0.2), last, present with downhole=False too
+CONTEXT = [("well_length", 1000.0), ("well_pipe_impedance", 300.0), ("well_f1", 0.5), ("well_bha_weight", 100e3), ("well_bit_radius", 0.1)]
 
 
 # ------------------------------------------------------------------ observations
 def test_observation_layout_is_unchanged_and_derived_from_the_spec():
-    assert [(o.name, o.scale) for o in spec.OBSERVATIONS] == LAYOUT
-    assert core.observation_names() == [n for n, _ in LAYOUT] and core.observation_names(False) == [n for n, _ in LAYOUT[:10]]
-    assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction",)}
+    assert [(o.name, o.scale) for o in spec.OBSERVATIONS] == LAYOUT + CONTEXT
+    ctx = [n for n, _ in CONTEXT]
+    assert core.observation_names() == [n for n, _ in LAYOUT] + ctx and core.observation_names(False) == [n for n, _ in LAYOUT[:10]] + ctx
+    assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction", *ctx)}
+    assert spec.context_indices() == list(range(19, 24)) and spec.context_indices(False) == list(range(10, 15))
     assert (core.SCALE_OMEGA, core.SCALE_TORQUE, core.SCALE_WOB, core.SCALE_VELOCITY, core.SCALE_DOC) == (10.0, 1000.0, 10e3, 0.01, 1e-3)
     assert spec.measured_indices() == [0, 1, 2, 3] + list(range(10, 19)) and spec.measured_indices(False) == [0, 1, 2, 3]
-    assert OBS_SCALES == dict(LAYOUT)
-    for downhole, n in ((True, 19), (False, 10)):
+    assert OBS_SCALES == dict(LAYOUT + CONTEXT)
+    for downhole, n in ((True, 24), (False, 15)):
         env = gym.make("DrillStringLumped-v0", downhole=downhole)
         u = env.unwrapped
         assert env.observation_space.shape == (n,) and u.obs_names == spec.observation_names(downhole)
@@ -54,7 +58,7 @@ def test_observation_layout_is_unchanged_and_derived_from_the_spec():
 def test_controllers_decode_observations_through_the_spec():
     env = gym.make("DrillStringLumped-v0")
     t = Tuning.from_env(env)
-    for i, (name, scale) in enumerate(LAYOUT):
+    for i, (name, scale) in enumerate(LAYOUT + CONTEXT):
         assert t.entry(name) == (i, scale)
     ctrl = make_controller("bit_speed", env)
     assert (ctrl._ib, ctrl._s_ib) == (11, 10.0) and (ctrl._i_wnom, ctrl._s_wnom) == (8, 10e3)

@@ -16,6 +16,7 @@ from ..config import ConfigError, DrillConfig, default_config, load_config
 from ..fem import natural_frequencies
 from ..system import DrillSystem
 from ..units import RPM
+from ..wells import describe_config, well_context
 from . import kernel as K
 from . import spec
 from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
@@ -35,9 +36,13 @@ SCALE_DOC = spec.SCALES["depth_of_cut"]  # m per revolution
 
 
 class Physics:
-    """The drilling system and kernel parameters of one environment configuration."""
+    """The drilling system and kernel parameters of one environment configuration.
 
-    def __init__(self, ecfg: EnvConfig) -> None:
+    ``scenario_ranges=False`` (the wells env, whose scenario is the well's operating point): the
+    scenario ranges of ``ecfg`` are not checked against this string, and a pinned perturbation may
+    exceed the 10 rad of ``perturbation_range`` (long strings need more)."""
+
+    def __init__(self, ecfg: EnvConfig, scenario_ranges: bool = True) -> None:
         self.ecfg = ecfg
         base = ecfg.config
         if base is None:
@@ -56,10 +61,11 @@ class Physics:
             raise ConfigError(f"invalid DrillString environment option (physics): {exc}") from None
         self.cfg = cfg
         # the cutting stiffness n a ζ ε enters the stability limit: check the strongest rock drawn
-        try:
-            self.check_rock(ecfg.epsilon_mpa_range[1])
-        except ConfigError as exc:
-            raise ConfigError(f"epsilon_mpa_range = {ecfg.epsilon_mpa_range!r} reaches a rock too stiff for dt: {exc}") from None
+        if scenario_ranges:
+            try:
+                self.check_rock(ecfg.epsilon_mpa_range[1])
+            except ConfigError as exc:
+                raise ConfigError(f"epsilon_mpa_range = {ecfg.epsilon_mpa_range!r} reaches a rock too stiff for dt: {exc}") from None
         self.template = DrillSystem(cfg)
         t = self.template
         dt = t.dt
@@ -89,9 +95,9 @@ class Physics:
                            unit="kN", why="above the wear-flat threshold W_fs, below 90% of the string weight"),
             "epsilon_mpa": dict(lo=lim["epsilon_mpa"][0], hi=lim["epsilon_mpa"][1], unit="MPa"),
             "mu": dict(lo=lim["mu"][0], hi=lim["mu"][1]),
-            "perturbation": dict(lo=lim["perturbation"][0], hi=lim["perturbation"][1], unit="rad"),
+            "perturbation": dict(lo=lim["perturbation"][0], hi=lim["perturbation"][1] if scenario_ranges else math.inf, unit="rad"),
         }
-        for bound in ecfg.wob_kn_range:
+        for bound in (ecfg.wob_kn_range if scenario_ranges else ()):
             try:
                 check_scenario_value("wob_kn", bound, **self.scenario_limits["wob_kn"])
             except ValueError:
@@ -147,10 +153,21 @@ class Physics:
         ep[K.E_HIGH] = OBS_HIGH
         ep[K.E_BIT_AREA] = math.pi * cfg.bit.radius**2
         self.ep = ep
+        # the well-context entries (drill_env.envs.spec, rows well_*): physical values and, scaled, the
+        # X_CTX slots of the env state (constant per episode)
+        self.well_context = well_context(cfg)
+        self.context = np.array([self.well_context[k] / spec.observation(k).scale for k in K.CONTEXT_NAMES])
+        self._description: dict[str, Any] | None = None
         self.n_obs = len(observation_names(ecfg.downhole))
         self.dbuf_rows = nd + 1
         self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
         self.measured_surface = self.measured < K.N_SURFACE  # mask of the measured entries that are surface ones
+
+    def description(self) -> dict[str, Any]:
+        """:func:`drill_env.wells.describe_config` of the simulated configuration (computed once)."""
+        if self._description is None:
+            self._description = describe_config(self.cfg)
+        return self._description
 
     def check_rock(self, epsilon_mpa: float) -> None:
         """Raise :class:`ConfigError` if a rock of intrinsic specific energy ``epsilon_mpa`` is too
@@ -215,9 +232,11 @@ class Physics:
 
     # ------------------------------------------------------------------ reset
     def reset_system(self, s: DrillSystem, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, rng: np.random.Generator,
-                     options: Mapping[str, Any] | None) -> dict[str, Any]:
+                     options: Mapping[str, Any] | None, lift_ok: bool = False) -> dict[str, Any]:
         """Draw a scenario from ``rng`` (pinned by ``options``), simulate the warm-up, prime ``es``,
-        ``dbuf`` and write the first observation to ``obs``. Returns the scenario (for ``info``)."""
+        ``dbuf`` and write the first observation to ``obs``. Returns the scenario (for ``info``).
+        ``lift_ok``: a warm-up in which the bit leaves the rock goes on (a well whose operating point
+        bounces) instead of being redrawn; ``terminate_on_bounce`` still stops it."""
         ecfg = self.ecfg
         opts = self.check_options(options)
         warm = bool(opts.get("warmup", ecfg.warmup))
@@ -251,7 +270,7 @@ class Physics:
             lifted = False  # a warm-up in which the bit leaves the rock is redrawn
             while s.time < t_end - 1e-9 and not lifted:
                 s.advance(chunk, omega, hook)
-                lifted = s.stopped or s.acc[ig.A_OFF_BOTTOM] > 0
+                lifted = s.stopped or (s.acc[ig.A_OFF_BOTTOM] > 0 and not lift_ok)
                 if t_stick is None and s.acc[ig.A_STUCK] > 0:
                     t_stick = s.time
                     t_end = min(t_end, s.time) + ecfg.warmup_settle
@@ -292,6 +311,7 @@ class Physics:
         es[K.X_DRV_W] = wob
         es[K.X_SIZE::2] = omega
         es[K.X_SIZE + 1::2] = wob
+        es[K.X_CTX:K.X_CTX + K.N_CONTEXT] = self.context
         K.observe(s.state, s.na, s.nt, s.acc, es, self.ep, obs, dbuf)
         return {
             "scenario": {k: float(draw[k]) for k in SCENARIO_KEYS},
@@ -299,6 +319,7 @@ class Physics:
             "warmup_status": status,
             "warmup_attempts": attempt + 1,
             "nominal_rop_m_per_h": float(st.rop * 3600.0),
+            "well": dict(self.description()),
         }
 
     def downhole_fresh(self, es: np.ndarray) -> bool:

@@ -108,6 +108,18 @@ class DrillStringEnv(gym.Env):
 
     {observation_table}
 
+    The well-context block, entries {context_entries} ({context_entries_surface} with ``downhole=False``; "context" in the
+    table), describes the string being drilled: its length, the drill pipe's torsional impedance
+    ``ζ_p``, the first torsional natural frequency with the top held (finite elements, consistent
+    mass, whatever ``model``), the BHA weight in air and the bit radius, each over the scale of its
+    row (1000 m, 300 N m s/rad, 0.5 Hz, 100 kN, 0.1 m; 1.2, 1.008, 0.896, 2.460, 1.08 for the paper
+    string). With the nominal set-points (entries 7–8) it is what a driller knows of the well plan.
+    Constant over an episode, computed once per configuration (:func:`drill_env.wells.well_context`),
+    without noise. ``DrillStringWells-v0`` has the same observation space, so a policy runs on
+    either id; there the block changes from one well to the next. ``info["well"]`` of ``reset``
+    describes the string (:func:`drill_env.wells.describe_config`: ``length_m``, sections, pipe and
+    collar sizes, bit, rock, damping, ``f1_hz``, ``f2_hz``, ``zeta_p``, …).
+
     Entries {downhole_entries} are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
     multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``telemetry_period = P`` (a
     multiple of ``control_dt``; 0, the default, refreshes them every interval) they are sampled and held, as
@@ -188,6 +200,10 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
+    * v0 (drill-env 0.2, issue 10): the well-context block, entries {context_entries} ({context_entries_surface} with
+      ``downhole=False``), after the others; ``info["well"]`` at reset. Every other entry, reward and
+      trajectory is unchanged bit for bit; policies trained on earlier layouts are fed the entries
+      named in their ``config.yaml`` (``agents.sb3_policy``). New id ``DrillStringWells-v0``.
     * v0 (after drill-env 0.2): options ``setpoint_latency`` (the rig follows the commanded set-points
       later) and ``telemetry_period`` (sample-and-hold downhole entries); at their defaults every
       trajectory is that of 0.2, bit for bit. ``rig_speed_setpoint`` and ``info["rig_rpm_setpoint"]``,
@@ -213,29 +229,43 @@ class DrillStringEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r} is not supported (valid: None, 'human', 'rgb_array')")
         self.config = make_env_config(**kwargs)
-        self.physics = ph = Physics(self.config)
+        ph = self._initial_physics()
         self.render_mode = render_mode
         self.observation_space = ph.observation_space()
         self.action_space = ph.action_space()
         self.obs_names = ph.obs_names()
-        self.system = s = ph.new_system()
-        self._es = np.zeros(ph.es_size)
         self._obs = np.zeros(ph.n_obs, np.float32)
-        self._dbuf = np.zeros((ph.dbuf_rows, K.N_DOWN))
         self._terms = np.zeros(K.N_TERMS + 1)
         self._metrics = np.zeros(K.N_METRICS)
         self._ctrl = np.zeros(4)
         self._act = np.zeros(2)
         self._out = np.zeros((0, ig.N_CHANNELS))
-        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
+        self._use_physics(ph)
         self._renderer = Renderer(self, ph) if render_mode is not None else None
         self._needs_reset = True
+
+    def _initial_physics(self) -> Physics:
+        """The physics the env is built with (``DrillString-v0``: the one it keeps)."""
+        return Physics(self.config)
+
+    def _use_physics(self, ph: Physics) -> None:
+        """Simulate ``ph`` from now on (a new system and its buffers; the spaces do not change)."""
+        self.physics = ph
+        self.system = s = ph.new_system()
+        self._es = np.zeros(ph.es_size)
+        self._dbuf = np.zeros((ph.dbuf_rows, K.N_DOWN))
+        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
+
+    def _reset_physics(self, options: dict[str, Any] | None) -> dict[str, Any]:
+        """Draw the episode's scenario from ``np_random``, warm up, write the first observation; the
+        reset ``info``."""
+        return self.physics.reset_system(self.system, self._es, self._obs, self._dbuf, self.np_random, options)
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        info = self._reset_physics(options)
         s = self.system
-        info = self.physics.reset_system(s, self._es, self._obs, self._dbuf, self.np_random, options)
         self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
         self._needs_reset = False
         self.physics.add_noise(self._obs, self.np_random)

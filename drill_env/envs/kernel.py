@@ -69,7 +69,8 @@ X_STEPS = 11  # control intervals since reset
 X_DRV_OM = 12  # rig-speed set-point the top drive follows (X_SP_OM of E_LATENCY intervals earlier) [rad/s]
 X_DRV_W = 13  # surface WOB the hook applies [N]
 X_LPTR = 14  # latency ring-buffer pointer
-X_SIZE = 15
+X_CTX = 15  # the well-context entries, already scaled (spec.CONTEXT_NAMES; constant per episode, set at reset)
+X_SIZE = X_CTX + len(spec.CONTEXT_NAMES)
 # then, with E_LATENCY = L > 0, the latency ring buffer: L pairs (speed, WOB) of commanded set-points
 # from X_SIZE on (slot X_SIZE + 2 X_LPTR holds the oldest); the env state has X_SIZE + 2 L entries
 
@@ -81,8 +82,10 @@ METRICS = spec.METRIC_NAMES
 N_METRICS = len(METRICS)
 SURFACE_NAMES = spec.SURFACE_NAMES
 DOWN_NAMES = spec.DOWN_NAMES
+CONTEXT_NAMES = spec.CONTEXT_NAMES
 N_SURFACE = len(SURFACE_NAMES)
 N_DOWN = len(DOWN_NAMES)
+N_CONTEXT = len(CONTEXT_NAMES)
 # measured surface entries (noise applies; every downhole entry is measured)
 MEASURED_SURFACE = tuple(i for i in spec.measured_indices(False))
 #: the env parameter slot of each reward term's weight, in the order of TERMS
@@ -93,11 +96,12 @@ E_SCALES = {"speed": E_S_OM, "torque": E_S_T, "force": E_S_W, "velocity": E_S_V,
 # the order in which _observe_one and _env_step_one write them (a new entry needs its line there)
 _WRITTEN_OBS = ("top_drive_speed", "surface_torque", "hook_load_wob", "block_velocity", "rig_speed_setpoint", "prev_action_speed",
                 "prev_action_wob", "nominal_speed", "nominal_wob", "speed_deviation_avg", "bit_speed_min", "bit_speed_mean",
-                "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction", "off_bottom_fraction")
+                "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction", "off_bottom_fraction",
+                "well_length", "well_pipe_impedance", "well_f1", "well_bha_weight", "well_bit_radius")
 _WRITTEN_TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
 _WRITTEN_METRICS = ("interval_stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bit_rpm_mean", "rig_rpm_setpoint",
                     "surface_wob_kn", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction")
-if SURFACE_NAMES + DOWN_NAMES != _WRITTEN_OBS or TERMS != _WRITTEN_TERMS or METRICS != _WRITTEN_METRICS:
+if SURFACE_NAMES + DOWN_NAMES + CONTEXT_NAMES != _WRITTEN_OBS or TERMS != _WRITTEN_TERMS or METRICS != _WRITTEN_METRICS:
     raise ImportError("drill_env.envs.spec and the env kernel disagree on the order of the observations, reward terms or "
                       "metrics: update kernel._observe_one / _env_step_one with the spec")
 M_BOUNCED = METRICS.index("bounced")
@@ -158,6 +162,10 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
     obs[7] = _clip(es[X_NOM_OM] / s_om, -hi, hi)
     obs[8] = _clip(es[X_NOM_W] / s_w, -hi, hi)
     obs[9] = _clip((es[X_EMA_OM] - es[X_NOM_OM]) / ep[E_BAND_OM], -hi, hi)
+    # the well context: the last N_CONTEXT entries (after the downhole ones when present), scaled at reset
+    nc = obs.shape[0] - N_CONTEXT
+    for k in range(N_CONTEXT):
+        obs[nc + k] = _clip(es[X_CTX + k], -hi, hi)
     if ep[E_DOWNHOLE] > 0.0:
         nd = dbuf.shape[0]
         ptr = int(es[X_DPTR])

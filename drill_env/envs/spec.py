@@ -31,8 +31,10 @@ __all__ = [
     "METRIC_NAMES",
     "SURFACE_NAMES",
     "DOWN_NAMES",
+    "CONTEXT_NAMES",
     "OBS_ADDED",
     "observation_names",
+    "context_indices",
     "observation_scales",
     "measured_indices",
     "observation_table",
@@ -51,6 +53,12 @@ SCALES: dict[str, float] = {
     "velocity": 0.01,  # m/s (36 m/h)
     "depth_of_cut": 1e-3,  # m per revolution
     "none": 1.0,  # dimensionless entries
+    # the well-context block (constant per episode)
+    "length": 1000.0,  # m
+    "impedance": 300.0,  # N m s/rad
+    "frequency": 0.5,  # Hz
+    "bha_weight": 100e3,  # N
+    "radius": 0.1,  # m
 }
 
 
@@ -66,6 +74,7 @@ class Observation:
     measured: bool  # a measured signal: ``obs_noise`` applies
     added: str = "0.1"  # drill-env version that added it
     clip: float = OBS_HIGH
+    context: bool = False  # the well-context block: always present, last, constant per episode (known, not measured)
 
     @property
     def scale(self) -> float:
@@ -73,7 +82,7 @@ class Observation:
 
     @property
     def where(self) -> str:
-        return "downhole" if self.downhole else "surface"
+        return "context" if self.context else ("downhole" if self.downhole else "surface")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,6 +129,15 @@ OBSERVATIONS: tuple[Observation, ...] = (
     Observation("bit_velocity", "bit axial velocity, mean", "m/s", "velocity", _D, True),
     Observation("stuck_fraction", "fraction of the interval in torsional stick", "–", "none", _D, True),
     Observation("off_bottom_fraction", "fraction of the interval off bottom, bit bouncing", "–", "none", _D, True, added="0.2"),
+    # the well-context block: what the string is, known from the well plan (the nominal set-points are entries 7–8)
+    Observation("well_length", "string length (measured depth of the bit)", "m", "length", _S, False, added="0.2", context=True),
+    Observation("well_pipe_impedance", "drill-pipe torsional impedance ζ_p = J_p √(G ρ)", "N m s/rad", "impedance", _S, False,
+                added="0.2", context=True),
+    Observation("well_f1", "first torsional natural frequency of the string, top held", "Hz", "frequency", _S, False,
+                added="0.2", context=True),
+    Observation("well_bha_weight", "weight of the bottom-hole assembly in air, ρ A_b L_b g", "N", "bha_weight", _S, False,
+                added="0.2", context=True),
+    Observation("well_bit_radius", "bit radius a", "m", "radius", _S, False, added="0.2", context=True),
 )
 
 TERMS: tuple[RewardTerm, ...] = (
@@ -153,13 +171,15 @@ INFO_ALIASES: dict[str, str] = {"stick_slip_index": "interval_stick_slip_index"}
 
 TERM_NAMES: tuple[str, ...] = tuple(t.name for t in TERMS)
 METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
-SURFACE_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if not o.downhole)
+SURFACE_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if not o.downhole and not o.context)
 DOWN_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if o.downhole)
+CONTEXT_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if o.context)
 
 # the kernel clips every entry to the one bound OBS_HIGH (ep[E_HIGH]); the observation space is ±OBS_HIGH
 assert all(o.clip == OBS_HIGH for o in OBSERVATIONS)
-# the surface entries come first, then the downhole ones (the layout the kernel writes)
-assert [o.downhole for o in OBSERVATIONS] == sorted(o.downhole for o in OBSERVATIONS)
+# the surface entries come first, then the downhole ones, then the well context (the layout the kernel writes)
+_GROUP = [2 if o.context else (1 if o.downhole else 0) for o in OBSERVATIONS]
+assert _GROUP == sorted(_GROUP) and not any(o.context and (o.downhole or o.measured) for o in OBSERVATIONS)
 
 #: observation entries added after the first release (drill-env 0.1), by version: a policy trained
 #: on an older layout is fed the entries it knows (agents.sb3_policy)
@@ -172,7 +192,8 @@ _BY_NAME = {o.name: o for o in OBSERVATIONS}
 
 
 def observation_names(downhole: bool = True) -> list[str]:
-    """Names of the observation entries, in order (``downhole=False``: the surface entries only)."""
+    """Names of the observation entries, in order (``downhole=False``: the surface entries and the
+    well context, without the downhole ones)."""
     return [o.name for o in OBSERVATIONS if downhole or not o.downhole]
 
 
@@ -187,6 +208,11 @@ def observation(name: str) -> Observation:
 def observation_scales() -> dict[str, float]:
     """``{name: scale}``: physical value = observation × scale."""
     return {o.name: o.scale for o in OBSERVATIONS}
+
+
+def context_indices(downhole: bool = True) -> list[int]:
+    """Indices of the well-context entries (the last ones)."""
+    return [i for i, o in enumerate(o for o in OBSERVATIONS if downhole or not o.downhole) if o.context]
 
 
 def measured_indices(downhole: bool = True) -> list[int]:
@@ -247,15 +273,20 @@ def info_table() -> str:
 
 def fill_docstring(doc: str) -> str:
     """Replace the placeholders ``{observation_table}``, ``{reward_table}``, ``{info_table}``,
-    ``{n_obs}``, ``{n_surface}``, ``{downhole_entries}`` and ``{measured_entries}`` in ``doc``."""
+    ``{n_obs}``, ``{n_surface}`` (the entries with ``downhole=False``), ``{downhole_entries}``,
+    ``{context_entries}``, ``{context_entries_surface}`` (with ``downhole=False``) and
+    ``{measured_entries}`` in ``doc``."""
     n_s = len(SURFACE_NAMES)
+    n_d = len(DOWN_NAMES)
     values = {
         "observation_table": observation_table(),
         "reward_table": reward_table(),
         "info_table": info_table(),
         "n_obs": str(len(OBSERVATIONS)),
-        "n_surface": str(n_s),
-        "downhole_entries": _ranges(range(n_s, len(OBSERVATIONS))),
+        "n_surface": str(len(observation_names(False))),
+        "downhole_entries": _ranges(range(n_s, n_s + n_d)),
+        "context_entries": _ranges(context_indices(True)),
+        "context_entries_surface": _ranges(context_indices(False)),
         "measured_entries": _ranges(measured_indices(True)),
     }
     # the tables are indented like the docstring's text
