@@ -2,9 +2,13 @@
 
 * ``DrillString-v0``: finite-element string (58 + 58 elements, 2 ms steps).
 * ``DrillStringLumped-v0``: the lumped two-degree-of-freedom RGD model (fast variant).
+* ``DrillStringWells-v0``: the finite-element string on a well drawn by :mod:`drill_env.wells` every
+  episode (or one pinned well), :class:`drill_env.envs.wells_env.DrillStringWellsEnv`.
 
-Both have ``max_episode_steps = 3000`` (30 s at the default 0.01 s control interval) and a native
-batched ``vector_entry_point`` (:class:`drill_env.vector_env.DrillStringVectorEnv`). Subprocess
+All have ``max_episode_steps = 3000`` (30 s at the default 0.01 s control interval); the first two
+have a native batched ``vector_entry_point`` (:class:`drill_env.vector_env.DrillStringVectorEnv`),
+the wells env none yet (each sub-env would simulate its own well: ``gym.make_vec`` then builds a
+synchronous vector env, and :func:`drill_env.sb3.make_sb3_vec_env` refuses it). Subprocess
 workers that have not imported ``drill_env`` can use ``gym.make("drill_env:DrillString-v0")``.
 """
 
@@ -12,14 +16,15 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-__all__ = ["register_envs", "ENV_IDS", "MAX_EPISODE_STEPS"]
+__all__ = ["register_envs", "ENV_IDS", "WELLS_ENV_ID", "MAX_EPISODE_STEPS"]
 
 MAX_EPISODE_STEPS = 3000
 ENV_IDS = {"DrillString-v0": {"model": "fe"}, "DrillStringLumped-v0": {"model": "lumped"}}
+WELLS_ENV_ID = "DrillStringWells-v0"
 
 
 def register_envs() -> None:
-    """Register both ids unless they are already in Gymnasium's registry."""
+    """Register the ids unless they are already in Gymnasium's registry."""
     for env_id, kwargs in ENV_IDS.items():
         if env_id in gym.registry:
             continue
@@ -29,6 +34,13 @@ def register_envs() -> None:
             vector_entry_point="drill_env.vector_env:DrillStringVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
             kwargs=dict(kwargs),
+        )
+    if WELLS_ENV_ID not in gym.registry:
+        gym.register(
+            id=WELLS_ENV_ID,
+            entry_point="drill_env.envs.wells_env:DrillStringWellsEnv",
+            max_episode_steps=MAX_EPISODE_STEPS,
+            kwargs={"model": "fe"},
         )
 
 
