@@ -19,12 +19,19 @@ the torsional natural frequencies of the string with the top held (``f_1`` ≈ 0
 paper case), the top-drive inertia and the stiff drive's PI gains, the bit and rock constants of the
 configuration, the action bands, rate limits and the control interval. Nothing is taken from the
 scenario being drilled (the rock strength and friction drawn at reset are not observed).
+
+Re-tuning: a controller built from an env (``make_controller(name, env)``) remembers it, and its
+``reset()`` re-tunes from the env's current physics when it changed: ``DrillStringWells-v0`` builds
+the physics of each episode's well at ``env.reset()``, so the controller reset after it (as
+``agents.evaluate`` does) is tuned for the well it is on. A controller built from a
+:class:`Tuning` (a mistuned one, ``tune_env_kwargs``) keeps it whatever the simulated well.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 from typing import Any
 
 import numpy as np
@@ -35,7 +42,7 @@ from drill_env.envs.spec import observation_scales
 from drill_env.fem import natural_frequencies
 from drill_env.units import RPM
 
-__all__ = ["SURFACE", "DOWNHOLE", "OBS_SCALES", "Tuning", "Controller", "ObservationSetError"]
+__all__ = ["SURFACE", "DOWNHOLE", "OBS_SCALES", "Tuning", "Controller", "ObservationSetError", "env_physics"]
 
 SURFACE = "surface"
 DOWNHOLE = "downhole"
@@ -108,12 +115,17 @@ class Tuning:
     # ---- construction -----------------------------------------------------------------------
     @classmethod
     def from_env(cls, env: Any) -> Tuning:
-        """From a ``DrillString-v0`` / ``DrillStringLumped-v0`` env (wrapped or not) or its batched env."""
-        base = getattr(env, "unwrapped", env)
-        physics = getattr(base, "physics", None)
-        if physics is None or not isinstance(getattr(base, "config", None), EnvConfig):
-            raise TypeError(f"{type(base).__name__} is not a drill-env environment (no .physics / .config)")
-        return cls.from_physics(physics)
+        """From a drill-env env (wrapped or not) or its batched env: the physics it simulates now
+        (``DrillStringWells-v0``: the current episode's well). Cached per physics object."""
+        return cls.for_physics(env_physics(env))
+
+    @classmethod
+    def for_physics(cls, ph: _core.Physics) -> Tuning:
+        """:meth:`from_physics`, computed once per physics object (the wells env keeps a few)."""
+        t = _TUNINGS.get(ph)
+        if t is None:
+            t = _TUNINGS[ph] = cls.from_physics(ph)
+        return t
 
     @classmethod
     def from_env_kwargs(cls, **env_kwargs: Any) -> Tuning:
@@ -163,6 +175,18 @@ class Tuning:
 
     def with_overrides(self, **kw: Any) -> Tuning:
         return dataclasses.replace(self, **kw)
+
+
+_TUNINGS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def env_physics(env: Any) -> _core.Physics:
+    """The physics a drill-env env (wrapped or not, single or batched) simulates now."""
+    base = getattr(env, "unwrapped", env)
+    physics = getattr(base, "physics", None)
+    if physics is None or not isinstance(getattr(base, "config", None), EnvConfig):
+        raise TypeError(f"{type(base).__name__} is not a drill-env environment (no .physics / .config)")
+    return physics
 
 
 class _Row:
@@ -215,8 +239,28 @@ class Controller:
 
     # ------------------------------------------------------------------ SB3 interface
     def reset(self) -> None:
-        """Forget every row's state (the next observation starts an episode)."""
+        """Forget every row's state (the next observation starts an episode); a controller built
+        from an env re-tunes from the env's current physics if it changed (a new well)."""
         self._rows = []
+        env = getattr(self, "_source_env", None)
+        if env is not None:
+            ph = env_physics(env)
+            if ph is not self._tuned_physics:
+                self.retune(Tuning.for_physics(ph))
+                self._tuned_physics = ph
+
+    def follow_env(self, env: Any, **overrides: Any) -> None:
+        """Re-tune from ``env``'s current physics at every :meth:`reset` (``overrides``: the
+        constructor's keyword options, kept)."""
+        self._source_env = env
+        self._tuned_physics = env_physics(env)
+        self._overrides = dict(overrides)
+
+    def retune(self, tuning: Tuning) -> None:
+        """Tune for ``tuning`` as the constructor does (with the same keyword options); rows are reset."""
+        keep = {k: getattr(self, k) for k in ("_source_env", "_tuned_physics", "_overrides") if hasattr(self, k)}
+        type(self).__init__(self, tuning, **keep.get("_overrides", {}))
+        self.__dict__.update(keep)
 
     def predict(self, observation: np.ndarray, state: tuple[np.ndarray, ...] | None = None, episode_start: np.ndarray | None = None,
                 deterministic: bool = True) -> tuple[np.ndarray, None]:

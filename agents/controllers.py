@@ -530,12 +530,16 @@ def controller_class(name: str) -> type[_Law]:
 
 def make_controller(name: str, env: Any = None, tuning: Tuning | None = None, **overrides: Any) -> Controller:
     """Controller ``name`` tuned for ``env`` (or for a :class:`~agents.base.Tuning`); ``overrides``
-    replace tuned options (``make_controller("z_torque", env, rate_fit=None)``: the full matched gain)."""
+    replace tuned options (``make_controller("z_torque", env, rate_fit=None)``: the full matched gain).
+    Built from an env, it re-tunes at each ``reset()`` from the env's current physics
+    (``DrillStringWells-v0``: the episode's well); built from a tuning, it keeps that tuning."""
     cls = controller_class(name)
     if tuning is None:
         if env is None:
             raise TypeError("make_controller needs an env or a tuning")
-        tuning = Tuning.from_env(env)
+        ctrl = cls(Tuning.from_env(env), **overrides)
+        ctrl.follow_env(env, **overrides)
+        return ctrl
     return cls(tuning, **overrides)
 
 
