@@ -63,6 +63,8 @@ __all__ = [
     "controller_entry",
     "policy_entry",
     "model_entry",
+    "model_env_kwargs",
+    "AGENT_OPTIONS",
     "evaluate",
     "episode_metrics",
     "interval95",
@@ -120,7 +122,7 @@ def controller_entry(name: str, env_id: str = DEFAULT_ENV_ID, env_kwargs: Mappin
 
         registered = dict(gym.spec(env_id).kwargs or {})  # e.g. the model of the id
         merged = {**registered, **dict(env_kwargs or {}), **dict(tune_env_kwargs)}
-        believed = {k: v for k, v in merged.items() if k != "max_episode_steps"}
+        believed = env_options(merged)
         tuning = Tuning.from_env_kwargs(**believed)
         return Entry(name, lambda env: make_controller(name, tuning=tuning, **overrides), env_id, dict(env_kwargs or {}), "controller")
     return Entry(name, lambda env: make_controller(name, env, **overrides), env_id, dict(env_kwargs or {}), "controller")
@@ -138,8 +140,32 @@ def policy_entry(policy: Any, name: str | None = None, env_id: str | None = None
     return Entry(str(nm), lambda env: policy, str(eid), kw, "model")
 
 
-def model_entry(path: str, algo: str | None = None) -> Entry:
-    """A trained SB3 model (with its VecNormalize statistics) loaded by :mod:`agents.sb3_policy`."""
+#: the options of a trained model's env that belong to the agent (how it acts and what it observes),
+#: kept when the model runs on another env id or well (:func:`model_env_kwargs`)
+AGENT_OPTIONS = ("drive", "control_dt", "max_episode_steps", "action_mode", "downhole", "rpm_band", "wob_band_kn", "rpm_rate",
+                 "wob_rate_kn")
+#: keywords of gym.make / the wells env that are not EnvConfig options
+NON_ENV_OPTIONS = ("max_episode_steps", "render_mode", "well_ranges", "physics_cache")
+
+
+def env_options(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The :class:`~drill_env.envs.config.EnvConfig` options among ``gym.make`` keywords."""
+    return {k: v for k, v in env_kwargs.items() if k not in NON_ENV_OPTIONS}
+
+
+def model_env_kwargs(model_kwargs: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The env keywords of a model run on another env: its own agent-side options
+    (:data:`AGENT_OPTIONS`: its drive, control interval, episode length, action mode, observation set,
+    bands and rate limits) ∪ ``env_kwargs``, the given ones winning."""
+    return {**{k: model_kwargs[k] for k in AGENT_OPTIONS if k in model_kwargs}, **dict(env_kwargs)}
+
+
+def model_entry(path: str, algo: str | None = None, env_id: str | None = None, env_kwargs: Mapping[str, Any] | None = None) -> Entry:
+    """A trained SB3 model (with its VecNormalize statistics) loaded by :mod:`agents.sb3_policy`, on
+    its training env, or, with ``env_id`` and/or ``env_kwargs``, on that env id (default: its own)
+    with :func:`model_env_kwargs` (its agent-side options kept unless given). The observation entries
+    are matched by name and the action space checked when the env is built (``ValueError``: the
+    spaces are incompatible)."""
     import importlib
 
     try:  # optional: the loader of trained models and stable-baselines3 (sys.modules first, so tests can fake it)
@@ -151,7 +177,24 @@ def model_entry(path: str, algo: str | None = None) -> Entry:
         ) from None
     if not Path(path).exists():
         raise FileNotFoundError(f"--model {path}: no such file")
-    return policy_entry(sb3_policy.load_policy(path, algo=algo))
+    pol = sb3_policy.load_policy(path, algo=algo)
+    if env_id is None and env_kwargs is None:
+        return policy_entry(pol)
+    eid = env_id or getattr(pol, "env_id", None) or DEFAULT_ENV_ID
+    kw = model_env_kwargs(getattr(pol, "env_kwargs", None) or {}, env_kwargs or {})
+    entry = policy_entry(pol, env_id=eid, env_kwargs=kw)
+
+    def make(env: Any) -> Any:
+        fit = getattr(pol, "fit_env", None)
+        if callable(fit):
+            try:
+                fit(env)
+            except ValueError as exc:
+                raise ValueError(f"--model {path} on {eid} with {kw}: {exc}") from None
+        return pol
+
+    entry.make = make
+    return entry
 
 
 # ---------------------------------------------------------------------------------------- metrics
@@ -577,12 +620,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controllers", default=DEFAULT_CONTROLLERS,
                    help=f"comma-separated controller names, or 'all' (default: {DEFAULT_CONTROLLERS}); '' for none")
     p.add_argument("--model", action="append", default=[], metavar="PATH.zip",
-                   help="a trained SB3 model saved by train.py (repeatable); evaluated on the env it was trained on")
+                   help="a trained SB3 model saved by train.py (repeatable); evaluated on the env it was trained on, or, "
+                        "when --env-id or --env-kwargs is given, on that env with the model's own agent-side options "
+                        "(drive, control_dt, max_episode_steps, action_mode, downhole, bands, rate limits) unless given")
     p.add_argument("--algo", action="append", default=[], metavar="ALGO",
                    help="algorithm of --model (ppo, sac, td3, ...): once for all models or once per model (default: from the file)")
     p.add_argument("--episodes", type=int, default=20, help="episodes per policy (default: 20)")
     p.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i, seed >= 0 (default: 0)")
-    p.add_argument("--env-id", default=DEFAULT_ENV_ID, help=f"Gymnasium id (default: {DEFAULT_ENV_ID}; DrillStringLumped-v0 is faster)")
+    p.add_argument("--env-id", default=None,
+                   help=f"Gymnasium id (default: {DEFAULT_ENV_ID}; DrillStringLumped-v0 is faster, DrillStringWells-v0 a new well "
+                        f"every episode)")
     p.add_argument("--env-kwargs", default=None, metavar="JSON",
                    help="env options as a JSON object, e.g. '{\"downhole\": false}' (see drill_env.envs.config.EnvConfig; "
                         "\"max_episode_steps\" changes the 3000-step time limit)")
@@ -622,11 +669,12 @@ def main(argv: Iterable[str] | None = None) -> int:
         p.error(problem)
     try:
         env_kwargs = _parse_env_kwargs(a.env_kwargs)
+        env_id = a.env_id or DEFAULT_ENV_ID
         from drill_env.envs.config import make_env_config
 
         # validate the env options with a clear message (max_episode_steps is gym.make's time limit, not an env option)
         try:
-            ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
+            ecfg = make_env_config(**env_options(env_kwargs))
         except ConfigError as exc:
             raise ValueError(f"--env-kwargs: {exc}") from None
         names = [c.strip() for c in a.controllers.split(",") if c.strip()]
@@ -645,20 +693,23 @@ def main(argv: Iterable[str] | None = None) -> int:
         tune_kwargs = _parse_env_kwargs(a.tune_env_kwargs, "--tune-env-kwargs") if a.tune_env_kwargs else None
         if tune_kwargs:
             try:
-                make_env_config(**{k: v for k, v in {**env_kwargs, **tune_kwargs}.items() if k != "max_episode_steps"})
+                make_env_config(**env_options({**env_kwargs, **tune_kwargs}))
             except ConfigError as exc:
                 raise ValueError(f"--tune-env-kwargs: {exc}") from None
-        entries = [controller_entry(c, a.env_id, env_kwargs, tune_kwargs) for c in names]
+        entries = [controller_entry(c, env_id, env_kwargs, tune_kwargs) for c in names]
         if a.algo and len(a.algo) not in (1, len(a.model)):
             raise ValueError(f"give --algo once or once per --model ({len(a.model)} models, {len(a.algo)} --algo)")
         for i, path in enumerate(a.model):
             algo = a.algo[i] if len(a.algo) == len(a.model) else (a.algo[0] if a.algo else None)
-            entries.append(model_entry(path, algo))
+            if a.env_id is None and a.env_kwargs is None:
+                entries.append(model_entry(path, algo))  # on its own training env
+            else:
+                entries.append(model_entry(path, algo, a.env_id, env_kwargs))
         if not entries:
             raise ValueError("nothing to evaluate: give --controllers and/or --model")
         if settle_given:  # a --settle as long as the episodes would leave nothing to measure
             for e in entries:
-                cdt = make_env_config(**{k: v for k, v in e.env_kwargs.items() if k not in ("max_episode_steps", "render_mode")}).control_dt
+                cdt = make_env_config(**env_options(e.env_kwargs)).control_dt
                 length = episode_seconds(e.env_id, e.env_kwargs, cdt)
                 if length is not None and a.settle >= length:
                     p.error(f"--settle {a.settle:g}: leaves nothing of the {length:g} s episodes{'' if e.kind == 'controller' else ' of ' + e.name} "

@@ -99,6 +99,30 @@ class TrainedPolicy:
     def reset(self) -> None:
         """Start of an episode (the MLP policies are stateless: nothing to reset)."""
 
+    def fit_env(self, env: Any) -> None:
+        """Feed the model from ``env`` (another env id or well than its training env): find its
+        observation entries by name in ``env``'s observation and check the action space;
+        :class:`PolicyLoadError` says what does not fit."""
+        base = getattr(env, "unwrapped", env)
+        now = list(getattr(base, "obs_names", None) or [])
+        n = self.model.observation_space.shape[0]
+        zp = Path(self.model_path)
+        if not now:
+            if env.observation_space.shape != (n,):
+                raise PolicyLoadError(f"{self.name}: the env's observation space {env.observation_space} does not fit the "
+                                      f"model's ({n} entries)")
+            self.obs_index = None
+        else:
+            try:
+                self.obs_index = _observation_index(self.config, {}, n, zp, now=now)
+            except PolicyLoadError as exc:
+                raise PolicyLoadError(f"{self.name}: incompatible observation spaces: the env provides {len(now)} entries "
+                                      f"({', '.join(now)}); {exc}") from None
+        a_model, a_env = tuple(self.model.action_space.shape), tuple(getattr(env.action_space, "shape", ()) or ())
+        if a_model != a_env:
+            raise PolicyLoadError(f"{self.name}: incompatible action spaces: the model acts with shape {a_model}, the env "
+                                  f"expects {a_env}")
+
     def __repr__(self) -> str:
         return f"TrainedPolicy({self.name!r}, env_id={self.env_id!r}, stats={self.stats_path!r})"
 
@@ -264,14 +288,17 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
     return pol
 
 
-def _observation_index(cfg: dict[str, Any], env_kwargs: dict[str, Any], n_model: int, zp: Path) -> np.ndarray | None:
-    """Where the model's observation entries sit in today's observation of its env options.
+def _observation_index(cfg: dict[str, Any], env_kwargs: dict[str, Any], n_model: int, zp: Path,
+                       now: list[str] | None = None) -> np.ndarray | None:
+    """Where the model's observation entries sit in today's observation of its env options (or in
+    the observation entries ``now`` of another env).
 
     ``config.yaml`` lists them as ``observation_names`` (train.py writes it); a run without the list
     whose size is that of an older layout (:data:`drill_env.envs.core.OBS_ADDED`) gets that layout."""
     from drill_env.envs.core import OBS_ADDED, observation_names
 
-    now = observation_names(bool(env_kwargs.get("downhole", True)))
+    if now is None:
+        now = observation_names(bool(env_kwargs.get("downhole", True)))
     names = cfg.get("observation_names")
     if names is None:
         if n_model == len(now):
