@@ -1,0 +1,164 @@
+"""DrillStringWells-v0 (a well per episode), the well-context block of the observation, controllers
+re-tuned per well, and trained models evaluated on other envs (issue 10, items 3 and 7)."""
+
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import drill_env
+from drill_env.config import load_config
+from drill_env.envs import spec
+from drill_env.wells import describe_config
+
+ROOT = Path(__file__).resolve().parents[1]
+W1 = str(ROOT / "configs" / "wells" / "w1_1000m_4in.yaml")
+WELLS = "DrillStringWells-v0"
+CTX = list(spec.CONTEXT_NAMES)
+
+
+def test_context_block_of_the_paper_string_by_hand(paper):
+    # the paper string: 1000 m of 5" pipe (r 63.5/54.0 mm) over 200 m of collars (r 76.2/28.6 mm), bit a = 0.108 m
+    m = paper.material
+    J_p = math.pi / 2 * (0.0635**4 - 0.054**4)
+    zeta_p = J_p * math.sqrt(m.G * m.rho)
+    assert zeta_p == pytest.approx(302, abs=1)
+    M_b = m.rho * math.pi * (0.0762**2 - 0.0286**2) * 200.0
+    assert M_b == pytest.approx(25075, rel=2e-3)
+    want = [1200.0 / 1000.0, zeta_p / 300.0, 0.448 / 0.5, M_b * 9.81 / 100e3, 0.108 / 0.1]
+    for downhole, idx in ((True, slice(19, 24)), (False, slice(10, 15))):
+        env = gym.make("DrillStringLumped-v0", downhole=downhole)  # the context is the string's, whatever the model
+        obs, info = env.reset(seed=0)
+        assert env.unwrapped.obs_names[idx] == CTX
+        np.testing.assert_allclose(obs[idx], want, rtol=2e-3)
+        obs2, *_ = env.step([0.3, -0.2])
+        np.testing.assert_array_equal(obs2[idx], obs[idx])  # constant over the episode
+        assert info["well"]["length_m"] == 1200.0 and info["well"]["f1_hz"] == pytest.approx(0.448, abs=5e-4)
+    # the scales are documented in the spec rows (and so in the docstring's observation table)
+    assert [spec.observation(n).scale for n in CTX] == [1000.0, 300.0, 0.5, 100e3, 0.1]
+    assert all(spec.observation(n).added == "0.2" and not spec.observation(n).measured for n in CTX)
+    assert all(f"``{n}``" in drill_env.envs.DrillStringEnv.__doc__ for n in CTX)
+
+
+def test_describe_config_names_table_sizes():
+    d = describe_config(load_config(W1))
+    assert d["length_m"] == 1000.0 and d["pipe"] == '4" 14.00' and d["collar"] == '6-1/4" x 2-1/4"'
+    assert d["bit_in"] == pytest.approx(8.5) and d["f1_hz"] == pytest.approx(0.3778, abs=1e-4)
+
+
+def test_pinned_config_is_the_well_simulated():
+    env = gym.make(WELLS, config=W1, max_episode_steps=50)
+    obs, info = env.reset(seed=1)
+    u = env.unwrapped
+    # the file's string, bit, rock, mesh and step; the env's rig options replace its `top`
+    assert u.physics.cfg == load_config(W1).replace(top={"mode": "top_drive"})
+    assert info["well"]["length_m"] == 1000.0 and info["well"]["source"] == "pinned"
+    assert obs[19] == pytest.approx(1.0) and obs[23] == pytest.approx(0.10795 / 0.1, rel=1e-6)
+    ph = u.physics
+    _, info2 = env.reset(seed=2)
+    assert u.physics is ph  # cached: a pinned well is built once
+    assert info2["well"]["length_m"] == 1000.0
+    # an operating point the generator chose: stick-slip at the nominal set-points
+    assert info["warmup_status"] == "stick-slip" and 30.0 <= info["scenario"]["rpm"] <= 120.0
+
+
+def test_same_seed_same_well_and_observation():
+    a = gym.make(WELLS)
+    b = gym.make(WELLS)
+    oa, ia = a.reset(seed=7)
+    ob, ib = b.reset(seed=7)
+    np.testing.assert_array_equal(oa, ob)
+    assert ia["well"] == ib["well"] and ia["scenario"] == ib["scenario"] and ia["well"]["source"] == "drawn"
+    _, ic = a.reset(seed=8)
+    assert ic["well"]["length_m"] != ia["well"]["length_m"]
+    oa2, ia2 = a.reset(seed=7)  # back to the first well (from the physics cache)
+    np.testing.assert_array_equal(oa2, oa)
+    assert a.observation_space == gym.make("DrillString-v0").observation_space
+    assert 1.0 <= ia["well"]["length_m"] / 1000.0 <= 6.0 and oa[19] == pytest.approx(ia["well"]["length_m"] / 1000.0)
+
+
+def test_reset_option_pins_a_well_for_one_episode():
+    from drill_env.wells import Well
+
+    env = gym.make(WELLS, max_episode_steps=20)
+    _, info = env.reset(seed=0, options={"well": W1})
+    assert info["well"]["length_m"] == 1000.0 and info["well"]["source"] == "option"
+    well = Well(load_config(W1), 60.0, 16.0, 1.2, "first_mode", {"length_m": 1000.0})
+    _, info = env.reset(seed=0, options={"well": well, "rpm": 55.0})
+    assert info["scenario"]["rpm"] == 55.0 and info["scenario"]["wob_kn"] == 16.0 and info["scenario"]["perturbation"] == 1.2
+    with pytest.raises(ValueError, match="no such YAML file"):
+        env.reset(options={"well": "nope.yaml"})
+
+
+def test_gymnasium_and_sb3_check_env():
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(WELLS, max_episode_steps=50, well_ranges={"depth_m": [1000.0, 2000.0]})
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3 = pytest.importorskip("stable_baselines3.common.env_checker")
+    sb3.check_env(env.unwrapped, warn=True)
+
+
+def test_no_native_batch_across_wells():
+    from drill_env.sb3 import make_sb3_vec_env
+
+    with pytest.raises(ValueError, match="no native batched env"):
+        make_sb3_vec_env(WELLS, num_envs=2)
+
+
+def test_z_torque_retunes_per_well_and_mistuned_does_not():
+    from agents import make_controller
+    from agents.evaluate import controller_entry, evaluate, run_episode
+
+    env = gym.make(WELLS, max_episode_steps=1000)
+    ctrl = make_controller("z_torque", env)
+    gains, lengths = [], []
+    for seed in (0, 1):
+        m, _ = run_episode(env, ctrl, seed)
+        assert m["duration_s"] == pytest.approx(10.0) and np.isfinite(m["return"])
+        gains.append(ctrl.describe()["gains"])
+        lengths.append(env.unwrapped.physics.cfg.string.length)
+        pipe = env.unwrapped.physics.constants.zeta_p
+        assert gains[-1]["zeta_p"] == pipe and gains[-1]["f1_hz"] == pytest.approx(env.unwrapped.physics.well_context["well_f1"])
+    assert lengths[0] != lengths[1] and gains[0]["zeta_p"] != gains[1]["zeta_p"] and gains[0]["f1_hz"] != gains[1]["f1_hz"]
+    # tuned for a believed string (the paper's), it ignores the well simulated
+    kw = {"max_episode_steps": 100}
+    ev = evaluate([controller_entry("z_torque", WELLS, kw, tune_env_kwargs={"config": str(ROOT / "configs" / "paper.yaml")})],
+                  episodes=2, seed=0, progress=False)
+    assert ev.info["z_torque"]["gains"]["zeta_p"] == pytest.approx(302.4, abs=0.1)
+
+
+def test_model_runs_on_another_env_keeping_its_agent_options():
+    pytest.importorskip("stable_baselines3")
+    from agents.evaluate import evaluate, model_entry, model_env_kwargs
+
+    assert model_env_kwargs({"drive": "z_torque", "control_dt": 0.1, "obs_noise": 0.1}, {"control_dt": 0.05}) == \
+        {"drive": "z_torque", "control_dt": 0.05}
+    path = str(ROOT / "models" / "ppo_ztorque")
+    e = model_entry(path, "ppo", WELLS, {"config": W1})
+    assert e.env_id == WELLS and e.env_kwargs == {"drive": "z_torque", "control_dt": 0.1, "max_episode_steps": 300, "config": W1}
+    ev = evaluate([e], episodes=1, seed=3, progress=False)
+    ep = ev.episodes[e.name][0]
+    assert ep["duration_s"] == pytest.approx(30.0) and np.isfinite(ep["return"])  # 300 steps of 0.1 s
+    # the entries of the model (drill-env 0.1's 18) are fed from the 24 of today's env
+    assert list(e.make(gym.make(WELLS, **e.env_kwargs)).obs_index) == list(range(18))
+    bad = model_entry(path, "ppo", WELLS, {"config": W1, "downhole": False})
+    with pytest.raises(ValueError, match="incompatible observation spaces"):
+        evaluate([bad], episodes=1, seed=3, progress=False)
+
+
+def test_cli_model_on_the_wells_env(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    import json
+
+    from agents.evaluate import main
+
+    out = tmp_path / "r.json"
+    rc = main(["--controllers", "", "--model", str(ROOT / "models" / "ppo_ztorque"), "--env-id", WELLS, "--env-kwargs",
+               json.dumps({"config": W1, "max_episode_steps": 50}), "--episodes", "1", "--no-progress", "--json", str(out)])
+    assert rc == 0
+    (res,) = json.loads(out.read_text()).values()
+    assert res["env_id"] == WELLS and res["env_kwargs"]["drive"] == "z_torque" and res["env_kwargs"]["control_dt"] == 0.1
+    assert res["duration_s"] == pytest.approx(5.0)
