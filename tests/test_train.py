@@ -101,7 +101,7 @@ def test_tiny_run_saves_loads_evaluates(tmp_path, algo):
     final = load_policy(out / "model.zip", algo=algo)
     assert final.stats_path.endswith(os.sep + "vecnormalize.pkl")
     assert np.isfinite(rollout_return(final))
-    batch = np.zeros((3, 19), np.float32)
+    batch = np.zeros((3, 24), np.float32)  # today's layout: 19 entries and the well context
     assert final.predict(batch)[0].shape == (3, 2)
     pol.reset()
 
