@@ -1,0 +1,403 @@
+"""A fixed benchmark suite: every policy on the same groups of scenarios, and a leaderboard.
+
+    python -m agents.benchmark --suite standard [--controllers LIST|all] [--model PATH ...] \\
+        [--groups paper,latency] [--episodes N] [--seed-offset K] [--json OUT] [--markdown] [--plot OUT.png]
+
+Each *group* is an env id, env options, optionally the options the controllers are tuned for
+(``tune_env_kwargs``: mistuned controllers) and a base seed. Episode ``i`` of group ``g`` (index
+``k`` in :data:`GROUP_NAMES`) is reset with seed ``20000 + 1000 k + seed_offset + i``: the blocks of
+the groups are disjoint (``seed_offset + episodes <= 1000``) and above every seed training uses
+(0+ for the training envs, 5000+ for the EvalCallback, 10000+ for the final evaluation). The
+evaluation is :func:`agents.evaluate.evaluate` (paired: every policy of a group meets the same
+scenarios), one policy at a time; the per-policy fields of a group are those of
+``agents.evaluate --json`` (:meth:`agents.evaluate.Evaluation.summary`, with ``paired_vs_constant``).
+
+The ``standard`` suite (:data:`STANDARD`):
+
+========================  ======================  =====================================================
+group                     env                     options
+========================  ======================  =====================================================
+``paper``                 DrillString-v0          the paper string (its scenario ranges)
+``wells``                 DrillStringWells-v0     in-distribution wells (the generator's ranges)
+``short``                 DrillStringWells-v0     ``well_ranges = {"depth_m": [1000, 1500]}``
+``long``                  DrillStringWells-v0     ``well_ranges = {"depth_m": [4500, 6000]}``
+``high_wob``              DrillString-v0          paper string, ``wob_kn_range = [15.5, 16.5]`` kN
+                                                  (near its bouncing limit; the default is 14.5–15.5)
+``latency``               DrillString-v0          paper string, ``setpoint_latency = 0.2`` s
+``telemetry``             DrillString-v0          paper string, ``telemetry_delay = 2.0`` s
+``mistuned_long``         DrillString-v0          paper string; controllers tuned for it 30 % longer
+``mistuned_short``        DrillString-v0          paper string; controllers tuned for it 30 % shorter
+========================  ======================  =====================================================
+
+The mistuned strings scale every section's length (and its element count) by 1.3 or 0.7
+(:func:`scaled_config`); trained models are not tuned, so they run the simulated env as is.
+
+Leaderboard: in every group the policies are ranked by ``return_scaled`` (the return counted per
+0.01 s interval, equal to ``return`` at the default control interval, so that models acting every
+0.1 s compare), higher first, ties (within 1e-9 relative) broken by the lower stick-slip index; a
+missing value ranks last. Policies are ordered by their mean rank over the groups (ties: by the
+mean return normalised per group, then by name). The figure is a heatmap policies × groups of the
+rank, coloured by the return normalised per group ((R − min)/(max − min)), with the mean rank.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .evaluate import DEFAULT_SETTLE, SCENARIO_KEYS, Entry, Evaluation, _jsonable, controller_entry, evaluate, model_entry
+
+__all__ = ["Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+           "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
+
+SEED_BASE = 20000  # the first seed of the suite
+SEED_BLOCK = 1000  # seeds per group: episodes + seed offset <= SEED_BLOCK
+#: seed ranges training uses (train.py): training envs 0+, EvalCallback 5000+, final evaluation 10000+
+TRAINING_SEEDS = {"training": (0, 5000), "eval_callback": (5000, 10000), "final_evaluation": (10000, SEED_BASE)}
+DEFAULT_EPISODES = 10
+PAPER_YAML = "configs/paper.yaml"
+
+
+@dataclasses.dataclass(frozen=True)
+class Group:
+    """One group of the suite: ``gym.make(env_id, **env_kwargs)``; controllers tuned for the env with
+    ``tune_env_kwargs`` changed when given, or for a copy of the simulated string with every length
+    scaled by ``tune_length_scale``."""
+
+    name: str
+    env_id: str
+    env_kwargs: dict = dataclasses.field(default_factory=dict)
+    description: str = ""
+    tune_env_kwargs: dict | None = None
+    tune_length_scale: float | None = None
+    index: int = 0  # position in the suite's seed blocks
+
+    @property
+    def seed(self) -> int:
+        return group_seed(self.index)
+
+    def settings(self) -> dict[str, Any]:
+        return {"env_id": self.env_id, "env_kwargs": self.env_kwargs, "tune_env_kwargs": self.tune_env_kwargs,
+                "tune_length_scale": self.tune_length_scale, "base_seed": self.seed, "description": self.description}
+
+
+def group_seed(index: int) -> int:
+    return SEED_BASE + SEED_BLOCK * index
+
+
+def _repo_path(rel: str) -> str:
+    p = Path(__file__).resolve().parent.parent / rel
+    return str(p) if p.exists() else rel
+
+
+_GROUPS = [
+    ("paper", "DrillString-v0", {}, None, None, "the paper string (Germay et al. 2009), its scenario ranges"),
+    ("wells", "DrillStringWells-v0", {}, None, None, "in-distribution wells: a new well per episode from the generator's ranges"),
+    ("short", "DrillStringWells-v0", {"well_ranges": {"depth_m": [1000.0, 1500.0]}}, None, None, "generated wells of 1.0-1.5 km"),
+    ("long", "DrillStringWells-v0", {"well_ranges": {"depth_m": [4500.0, 6000.0]}}, None, None, "generated wells of 4.5-6.0 km"),
+    ("high_wob", "DrillString-v0", {"wob_kn_range": [15.5, 16.5]}, None, None,
+     "paper string at 15.5-16.5 kN weight-on-bit (default 14.5-15.5), near its bouncing limit"),
+    ("latency", "DrillString-v0", {"setpoint_latency": 0.2}, None, None, "paper string, 0.2 s set-point latency"),
+    ("telemetry", "DrillString-v0", {"telemetry_delay": 2.0}, None, None, "paper string, 2 s delay of the downhole entries"),
+    ("mistuned_long", "DrillString-v0", {}, None, 1.3, "paper string; controllers tuned for a string 30 % longer"),
+    ("mistuned_short", "DrillString-v0", {}, None, 0.7, "paper string; controllers tuned for a string 30 % shorter"),
+]
+GROUP_NAMES = tuple(g[0] for g in _GROUPS)
+STANDARD: dict[str, Group] = {
+    name: Group(name, eid, kw, desc, tune, scale, i) for i, (name, eid, kw, tune, scale, desc) in enumerate(_GROUPS)
+}
+#: ``tiny``: two cheap groups (tests, a quick look)
+SUITES: dict[str, dict[str, Group]] = {"standard": STANDARD, "tiny": {k: STANDARD[k] for k in ("paper", "latency")}}
+
+
+def scaled_config(scale: float, base: Any = None):
+    """The configuration ``base`` (default: the paper string) with every section's length and
+    element count scaled by ``scale`` (a string ``scale`` times as long, same element length)."""
+    from drill_env.config import DrillConfig, load_config
+
+    cfg = base if isinstance(base, DrillConfig) else load_config(base or _repo_path(PAPER_YAML))
+    secs = [{**s.model_dump(mode="json"), "length": s.length * scale, "elements": max(1, round(s.elements * scale)),
+             "element_length": None} for s in cfg.string.sections]
+    return cfg.replace(string={"sections": secs})
+
+
+def _tune_kwargs(g: Group) -> dict | None:
+    if g.tune_length_scale is not None:
+        return {**(g.tune_env_kwargs or {}), "config": scaled_config(g.tune_length_scale, g.env_kwargs.get("config"))}
+    return g.tune_env_kwargs
+
+
+def controller_names(spec: str, groups: Sequence[Group]) -> list[str]:
+    from .controllers import CONTROLLERS
+
+    names = [c.strip() for c in spec.split(",") if c.strip()]
+    if names == ["all"]:
+        return list(CONTROLLERS)
+    unknown = [c for c in names if c not in CONTROLLERS]
+    if unknown:
+        raise ValueError(f"unknown controller(s) {', '.join(map(repr, unknown))} (available: {', '.join(CONTROLLERS)}, or all)")
+    return names
+
+
+def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos: Sequence[str | None]) -> list[Entry]:
+    tune = _tune_kwargs(g)
+    out = [controller_entry(c, g.env_id, g.env_kwargs, tune) for c in controllers]
+    for path, algo in zip(models, algos):
+        e = model_entry(path, algo, g.env_id, g.env_kwargs)
+        out.append(e)
+    return out
+
+
+def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
+    """One :class:`Evaluation` of the policies evaluated one by one on the same seeds."""
+    names = [n for ev in evs for n in ev.names]
+    episodes = {n: ev.episodes[n] for ev in evs for n in ev.names}
+    traces = {n: ev.traces[n] for ev in evs for n in ev.names if n in ev.traces}
+    info = {n: ev.info[n] for ev in evs for n in ev.names}
+    ref = episodes[names[0]]
+    for nm in names[1:]:  # the pairing check of agents.evaluate.evaluate
+        for a, b in zip(ref, episodes[nm]):
+            if any(abs(a.get(k, 0.0) - b.get(k, 0.0)) > 1e-12 for k in SCENARIO_KEYS):
+                warnings.warn(f"episodes of {nm!r} and {names[0]!r} with seed {a['seed']} drew different scenarios", stacklevel=2)
+                break
+    base = "constant" if "constant" in names else (names[0] if len(names) > 1 else None)
+    return Evaluation(names, list(evs[0].seeds), episodes, traces, info, settle, base)
+
+
+def run_suite(groups: Sequence[Group], controllers: Sequence[str], models: Sequence[str] = (), algos: Sequence[str | None] = (),
+              episodes: int = DEFAULT_EPISODES, seed_offset: int = 0, settle: float = DEFAULT_SETTLE,
+              progress: bool = True) -> dict[str, Evaluation]:
+    """:func:`agents.evaluate.evaluate` of every policy on every group (one policy at a time, merged
+    per group: the same seeds, so paired)."""
+    if episodes < 1 or seed_offset < 0 or seed_offset + episodes > SEED_BLOCK:
+        raise ValueError(f"episodes = {episodes}, seed_offset = {seed_offset}: need episodes >= 1, seed_offset >= 0 and "
+                         f"seed_offset + episodes <= {SEED_BLOCK} (the seed block of a group)")
+    algos = list(algos) if algos else [None] * len(models)
+    from tqdm import tqdm
+
+    n_pol = len(controllers) + len(models)
+    bar = tqdm(total=len(groups) * n_pol, desc="benchmark", unit="policy", file=sys.stderr, disable=not progress)
+    out = {}
+    try:
+        for g in groups:
+            evs = []
+            for e in _entries(g, controllers, models, algos):
+                bar.set_postfix_str(f"{g.name}: {e.name}")
+                evs.append(evaluate([e], episodes, g.seed + seed_offset, settle, progress=False))
+                bar.update(1)
+            out[g.name] = _merge(evs, settle)
+    finally:
+        bar.close()
+    return out
+
+
+# ---------------------------------------------------------------------------------------- leaderboard
+RANK_METRIC = "return_scaled"
+TIE_METRIC = "stick_slip_index"
+
+
+def _finite(x: Any) -> float:
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+    return v if math.isfinite(v) else float("nan")
+
+
+def group_ranks(summary: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
+    """Rank (1 = best) of each policy in one group: higher ``return_scaled`` first, ties (1e-9
+    relative) by the lower stick-slip index; a missing value ranks last. Equal on both: equal rank."""
+    def key(nm):
+        r, s = _finite(summary[nm].get(RANK_METRIC)), _finite(summary[nm].get(TIE_METRIC))
+        return (math.isnan(r), -r if not math.isnan(r) else 0.0, math.isnan(s), s if not math.isnan(s) else 0.0)
+
+    order = sorted(summary, key=key)
+    ranks: dict[str, int] = {}
+    for i, nm in enumerate(order):
+        if i > 0:
+            prev = order[i - 1]
+            a, b = key(prev), key(nm)
+            same = (a[0] == b[0] and math.isclose(a[1], b[1], rel_tol=1e-9, abs_tol=1e-12) and a[2] == b[2]
+                    and math.isclose(a[3], b[3], rel_tol=1e-9, abs_tol=1e-12))
+            if same:
+                ranks[nm] = ranks[prev]
+                continue
+        ranks[nm] = i + 1
+    return ranks
+
+
+def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[dict[str, Any]]:
+    """Policies by mean rank over the groups (``groups``: ``{group: Evaluation.summary()}``)."""
+    policies: list[str] = []
+    for s in groups.values():
+        policies += [p for p in s if p not in policies]
+    ranks = {g: group_ranks(s) for g, s in groups.items()}
+    norm: dict[str, dict[str, float]] = {}
+    for g, s in groups.items():
+        vals = {p: _finite(s[p].get(RANK_METRIC)) for p in s}
+        fin = [v for v in vals.values() if not math.isnan(v)]
+        lo, hi = (min(fin), max(fin)) if fin else (0.0, 0.0)
+        norm[g] = {p: (float("nan") if math.isnan(v) else (1.0 if hi == lo else (v - lo) / (hi - lo))) for p, v in vals.items()}
+    rows = []
+    for p in policies:
+        rk = {g: ranks[g][p] for g in groups if p in ranks[g]}
+        nr = [norm[g][p] for g in groups if p in norm[g] and not math.isnan(norm[g][p])]
+        rows.append({"policy": p, "mean_rank": float(np.mean(list(rk.values()))) if rk else float("nan"), "ranks": rk,
+                     "mean_normalised_return": float(np.mean(nr)) if nr else float("nan"),
+                     "normalised_return": {g: norm[g][p] for g in groups if p in norm[g]}})
+    rows.sort(key=lambda r: (r["mean_rank"], -np.nan_to_num(r["mean_normalised_return"], nan=-np.inf), r["policy"]))
+    for i, r in enumerate(rows):
+        r["position"] = i + 1
+    return rows
+
+
+def format_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[str], markdown: bool = False) -> str:
+    head = ["#", "policy", "mean rank", *group_names, "mean norm. return"]
+    rows = [[str(r["position"]), r["policy"], f"{r['mean_rank']:.2f}", *[str(r["ranks"].get(g, "-")) for g in group_names],
+             f"{r['mean_normalised_return']:.2f}"] for r in board]
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+    else:
+        w = [max(len(x[j]) for x in [head] + rows) for j in range(len(head))]
+        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
+        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(r)) for r in rows]
+    return "\n".join(lines)
+
+
+def plot_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[str], path: str | Path, title: str = "") -> None:
+    """Heatmap policies × groups: colour = return normalised per group, text = rank; mean rank column."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pols = [r["policy"] for r in board]
+    z = np.array([[r["normalised_return"].get(g, np.nan) for g in group_names] for r in board], float)
+    fig, ax = plt.subplots(figsize=(1.0 * len(group_names) + 4.5, 0.5 * len(pols) + 2.0))
+    im = ax.imshow(np.ma.masked_invalid(z), cmap="viridis", vmin=0, vmax=1, aspect="auto")
+    for i, r in enumerate(board):
+        for j, g in enumerate(group_names):
+            rk = r["ranks"].get(g)
+            if rk is not None:
+                ax.text(j, i, str(rk), ha="center", va="center", fontsize=9, color="w" if (np.isnan(z[i, j]) or z[i, j] < 0.6) else "k")
+        ax.text(len(group_names) - 0.3, i, f"{r['mean_rank']:.2f}", ha="left", va="center", fontsize=9, fontweight="bold")
+    ax.text(len(group_names) - 0.3, -0.8, "mean rank", ha="left", va="center", fontsize=9)
+    ax.set_xticks(range(len(group_names)))
+    ax.set_xticklabels(group_names, rotation=35, ha="right", fontsize=9)
+    ax.set_yticks(range(len(pols)))
+    ax.set_yticklabels([f"{r['position']}. {p}" for r, p in zip(board, pols)], fontsize=9)
+    ax.set_xlim(-0.5, len(group_names) + 0.9)
+    cb = fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02)
+    cb.set_label("return, normalised per group (1 = best)", fontsize=8)
+    ax.set_title(title or "benchmark: rank per group (text; by return, ties by stick-slip index), ordered by mean rank", fontsize=9)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------- CLI
+def build_parser() -> argparse.ArgumentParser:
+    from drill_env._cli import HelpFormatter
+
+    lines = [f"  {g.name:<15} {g.env_id:<20} seeds {g.seed}+  {g.description}" for g in STANDARD.values()]
+    p = argparse.ArgumentParser(
+        prog="python -m agents.benchmark", formatter_class=type("_Formatter", (HelpFormatter, argparse.RawDescriptionHelpFormatter), {}),
+        description="Run the benchmark suite: every policy on fixed groups of paired scenarios (agents.evaluate's metrics "
+                    "with 95 % intervals per group) and a leaderboard by the mean rank over the groups (rank by return, ties "
+                    "by stick-slip index).",
+        epilog="groups of the standard suite (episode i of a group: its base seed + seed offset + i):\n" + "\n".join(lines),
+    )
+    p.add_argument("--suite", default="standard", choices=sorted(SUITES), help="the suite (tiny: paper and latency only)")
+    p.add_argument("--groups", default=None, metavar="LIST", help="comma-separated groups of the suite to run (default: all)")
+    p.add_argument("--controllers", default="all", help="comma-separated controller names, 'all', or '' for none")
+    p.add_argument("--model", action="append", default=[], metavar="PATH.zip", help="a trained SB3 model (repeatable), run on every group's env")
+    p.add_argument("--algo", action="append", default=[], metavar="ALGO", help="algorithm of --model: once, or once per model")
+    p.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help="episodes per policy and group")
+    p.add_argument("--seed-offset", type=int, default=0, help=f"shift every group's seeds (0 <= offset, offset + episodes <= {SEED_BLOCK})")
+    p.add_argument("--json", default=None, metavar="OUT.json", help="write {groups: {group: {policy: {...}}}, leaderboard, suite}")
+    p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
+    p.add_argument("--plot", default=None, metavar="OUT.png", help="heatmap of the ranks, policies x groups")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: Iterable[str] | None = None) -> int:
+    from drill_env._cli import figure_problem, output_file_problem
+
+    from .evaluate import format_table
+
+    p = build_parser()
+    a = p.parse_args(None if argv is None else list(argv))
+    suite = SUITES[a.suite]
+    if a.groups is not None:
+        names = [g.strip() for g in a.groups.split(",") if g.strip()]
+        unknown = [g for g in names if g not in suite]
+        if unknown or not names:
+            p.error(f"--groups {a.groups!r}: unknown group(s) {', '.join(map(repr, unknown)) or '(none given)'} "
+                    f"(groups of --suite {a.suite}: {', '.join(suite)})")
+        groups = [suite[g] for g in names]
+    else:
+        groups = list(suite.values())
+    if a.episodes < 1:
+        p.error(f"--episodes {a.episodes}: must be at least 1")
+    if a.seed_offset < 0 or a.seed_offset + a.episodes > SEED_BLOCK:
+        p.error(f"--seed-offset {a.seed_offset} with --episodes {a.episodes}: need 0 <= offset and offset + episodes <= {SEED_BLOCK} "
+                f"(the seed block of each group)")
+    problem = (output_file_problem(a.json, "--json") if a.json else None) or (figure_problem(a.plot, "--plot") if a.plot else None)
+    if problem:
+        p.error(problem)
+    try:
+        controllers = controller_names(a.controllers, groups)
+    except ValueError as exc:
+        p.error(f"--controllers: {exc}")
+    if a.algo and len(a.algo) not in (1, len(a.model)):
+        p.error(f"give --algo once or once per --model ({len(a.model)} models, {len(a.algo)} --algo)")
+    for m in a.model:
+        if not Path(m).is_file():
+            p.error(f"--model {m}: no such file")
+    if not controllers and not a.model:
+        p.error("nothing to evaluate: give --controllers and/or --model")
+    algos = a.algo if len(a.algo) == len(a.model) else [a.algo[0] if a.algo else None] * len(a.model)
+    try:
+        evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress)
+    except (ValueError, TypeError, FileNotFoundError, RuntimeError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    summaries = {g: ev.summary() for g, ev in evs.items()}
+    board = leaderboard(summaries)
+    gnames = [g.name for g in groups]
+    for g in groups:
+        ev = evs[g.name]
+        print(f"## {g.name}: {g.description} ({g.env_id}, seeds {ev.seeds[0]}..{ev.seeds[-1]})" if a.markdown else
+              f"== {g.name}: {g.description} ({g.env_id}, seeds {ev.seeds[0]}..{ev.seeds[-1]})")
+        print()
+        print(format_table(ev, markdown=a.markdown))
+        print()
+    print("## Leaderboard" if a.markdown else "== leaderboard")
+    print(f"rank per group by return (per 0.01 s), ties by stick-slip index; ordered by mean rank over {len(groups)} groups, "
+          f"{a.episodes} paired episodes per policy and group")
+    print()
+    print(format_leaderboard(board, gnames, markdown=a.markdown))
+    if a.json:
+        doc = {"groups": summaries, "leaderboard": board,
+               "suite": {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
+                         "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
+                         "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}}
+        # the per-policy env_kwargs may hold a DrillConfig (mistuned groups keep the simulated env's own kwargs)
+        Path(a.json).write_text(json.dumps(_jsonable(doc), indent=2, allow_nan=False) + "\n")
+    if a.plot:
+        plot_leaderboard(board, gnames, a.plot)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
