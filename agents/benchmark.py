@@ -63,7 +63,7 @@ SEED_BASE = 20000  # the first seed of the suite
 SEED_BLOCK = 1000  # seeds per group: episodes + seed offset <= SEED_BLOCK
 #: seed ranges training uses (train.py): training envs 0+, EvalCallback 5000+, final evaluation 10000+
 TRAINING_SEEDS = {"training": (0, 5000), "eval_callback": (5000, 10000), "final_evaluation": (10000, SEED_BASE)}
-DEFAULT_EPISODES = 10
+DEFAULT_EPISODES = 20  # the whole standard suite, 8 controllers: 2.9 min measured (10 episodes: 1.4 min)
 PAPER_YAML = "configs/paper.yaml"
 
 
