@@ -64,8 +64,23 @@ __all__ = [
 INCH = 0.0254  # [m]
 
 
+class _Tube:
+    """Radii [m] of a tube given by ``od_in`` and ``id_in`` [in]."""
+
+    od_in: float
+    id_in: float
+
+    @property
+    def r_outer(self) -> float:
+        return 0.5 * self.od_in * INCH
+
+    @property
+    def r_inner(self) -> float:
+        return 0.5 * self.id_in * INCH
+
+
 @dataclass(frozen=True)
-class Pipe:
+class Pipe(_Tube):
     """A drill-pipe size: nominal outer diameter [in], nominal weight [lb/ft], wall thickness [in]
     (API Spec 5DP / RP 7G); the inner diameter follows."""
 
@@ -78,30 +93,14 @@ class Pipe:
     def id_in(self) -> float:
         return self.od_in - 2.0 * self.wall_in
 
-    @property
-    def r_outer(self) -> float:
-        return 0.5 * self.od_in * INCH
-
-    @property
-    def r_inner(self) -> float:
-        return 0.5 * self.id_in * INCH
-
 
 @dataclass(frozen=True)
-class Collar:
+class Collar(_Tube):
     """A drill-collar size: outer diameter × bore [in] (API Spec 7-1)."""
 
     name: str
     od_in: float
     id_in: float
-
-    @property
-    def r_outer(self) -> float:
-        return 0.5 * self.od_in * INCH
-
-    @property
-    def r_inner(self) -> float:
-        return 0.5 * self.id_in * INCH
 
 
 # API Spec 5DP / RP 7G: OD, nominal weight, wall -> ID. 4" 14.00: ID 3.340" (84.84 mm);
