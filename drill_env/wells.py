@@ -33,6 +33,7 @@ from . import integrator as ig
 from .config import ConfigError, DrillConfig, make_config
 from .constants import derived_constants, wear_flat_threshold
 from .fem import build_model, natural_frequencies, steady_state
+from .metrics import dominant_frequency
 from .system import DrillSystem
 from .units import rpm_to_rad
 
@@ -335,10 +336,7 @@ def warmup_check(cfg: DrillConfig, rpm: float, wob_kn: float, perturbation: floa
     s.advance(n, omega, st.hook_load, out=out, out_every=every)
     steps = max(s.acc[ig.A_STEPS], 1.0)
     w = out[:, ig.C["bit_omega"]]
-    w = (w - w.mean()) * np.hanning(w.size)
-    spec = np.abs(np.fft.rfft(w))
-    freq = np.fft.rfftfreq(w.size, every * s.dt)
-    f_dom = float(freq[1 + int(np.argmax(spec[1:]))]) if w.size > 2 else math.nan
+    f_dom = dominant_frequency(out[:, ig.C["t"]], w) if w.size > 2 else math.nan
     return WarmupResult(float(t_stick), lifted, float(s.acc[ig.A_STUCK] / steps), float(s.acc[ig.A_OFF_BOTTOM] / steps),
                         f_dom, s.time)
 
