@@ -38,6 +38,7 @@ __all__ = [
     "CONTROLLERS",
     "make_controller",
     "controller_class",
+    "applicable_controllers",
     "ConstantSetpoints",
     "SoftTorque",
     "SoftSpeed",
@@ -526,6 +527,16 @@ def controller_class(name: str) -> type[_Law]:
         return CONTROLLERS[name]
     except KeyError:
         raise ValueError(f"unknown controller {name!r} (available: {', '.join(CONTROLLERS)})") from None
+
+
+def applicable_controllers(ecfg: Any) -> list[str]:
+    """The controllers ``--controllers all`` picks for an env configuration (``EnvConfig``): those
+    whose observation set the env provides and, on a compliant drive (``drive`` other than stiff),
+    those that do not act through the stiff one."""
+    names = [k for k, c in CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
+    if ecfg.rig == "top_drive" and ecfg.drive != "stiff":
+        names = [k for k in names if not CONTROLLERS[k].needs_stiff_drive]
+    return names
 
 
 def make_controller(name: str, env: Any = None, tuning: Tuning | None = None, **overrides: Any) -> Controller:

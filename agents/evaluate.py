@@ -648,7 +648,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Iterable[str] | None = None) -> int:
-    from .controllers import CONTROLLERS, controller_class
+    from .controllers import CONTROLLERS, applicable_controllers, controller_class
 
     from drill_env._cli import figure_problem, output_file_problem
     from drill_env.config import ConfigError
@@ -679,11 +679,10 @@ def main(argv: Iterable[str] | None = None) -> int:
             raise ValueError(f"--env-kwargs: {exc}") from None
         names = [c.strip() for c in a.controllers.split(",") if c.strip()]
         if names == ["all"]:
-            names = [k for k, c in CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
+            names = applicable_controllers(ecfg)
             if not ecfg.downhole:
                 print("note: 'all' leaves out the controllers that need the downhole observation set (downhole=False)", file=sys.stderr)
             if ecfg.rig == "top_drive" and ecfg.drive != "stiff":
-                names = [k for k in names if not CONTROLLERS[k].needs_stiff_drive]
                 print(f"note: drive={ecfg.drive!r}: 'all' keeps only the controllers that do not act through the stiff drive", file=sys.stderr)
         unknown = [c for c in names if c not in CONTROLLERS]
         if unknown:

@@ -61,10 +61,10 @@ def _all_controllers(controllers: Any, env_kwargs: dict[str, Any]) -> list[str]:
     (those whose observation set the env has and, on a compliant drive, those that do not act through the stiff one)."""
     from drill_env.envs.config import make_env_config
 
-    ecfg = make_env_config(**{k: v for k, v in env_kwargs.items() if k != "max_episode_steps"})
-    names = [k for k, c in controllers.CONTROLLERS.items() if c.observation_set == "surface" or ecfg.downhole]
-    if ecfg.rig == "top_drive" and ecfg.drive != "stiff":
-        names = [k for k in names if not controllers.CONTROLLERS[k].needs_stiff_drive]
+    from ..evaluate import env_options
+
+    ecfg = make_env_config(**env_options(env_kwargs))
+    names = controllers.applicable_controllers(ecfg)
     for name in names:
         controllers.controller_class(name).check_env_config(ecfg)
     return names
