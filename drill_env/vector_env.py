@@ -26,14 +26,12 @@ from .envs import kernel as K
 from .envs.config import make_env_config
 from .envs.core import Physics
 from .envs.drill_string import bad_action_message
-from .envs.spec import INFO_ALIASES
+from .envs.spec import INFO_ALIASES, TERM_KEYS
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
 __all__ = ["DrillStringVectorEnv"]
-
-_TERM_KEYS = tuple(f"reward_{t}" for t in K.TERMS)
 
 
 class DrillStringVectorEnv(VectorEnv):
@@ -152,7 +150,7 @@ class DrillStringVectorEnv(VectorEnv):
             truncated = self._elapsed >= self.max_episode_steps  # as Gymnasium's TimeLimit: both may be set
         else:
             truncated = np.zeros(self.num_envs, bool)
-        infos: dict[str, Any] = {k: tm[:, j].copy() for j, k in enumerate(_TERM_KEYS)}
+        infos: dict[str, Any] = {k: tm[:, j].copy() for j, k in enumerate(TERM_KEYS)}
         for j, k in enumerate(K.METRICS):
             infos[k] = self._metrics[:, j].copy()
         infos["bounced"] = self._metrics[:, K.M_BOUNCED] > 0.0

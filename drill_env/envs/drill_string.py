@@ -13,14 +13,12 @@ from . import kernel as K
 from .config import make_env_config
 from .core import Physics
 from .render import Renderer
-from .spec import INFO_ALIASES, fill_docstring
+from .spec import INFO_ALIASES, TERM_KEYS, fill_docstring
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
 __all__ = ["DrillStringEnv", "bad_action_message"]
-
-_TERM_KEYS = tuple(f"reward_{t}" for t in K.TERMS)
 
 
 def bad_action_message(action: Any, shape: tuple, name: str = "action") -> str:
@@ -299,7 +297,7 @@ class DrillStringEnv(gym.Env):
             self.physics.add_noise(self._obs, self.np_random, self._es)
         t = self._terms.tolist()
         m = self._metrics.tolist()
-        info = dict(zip(_TERM_KEYS, t))
+        info = dict(zip(TERM_KEYS, t))
         info.update(zip(K.METRICS, m))
         info["bounced"] = m[K.M_BOUNCED] > 0.0
         info["backward_rotation"] = m[K.M_BACKWARD] > 0.0
