@@ -91,6 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
     g = ap.add_argument_group("evaluation and checkpoints")
     g.add_argument("--eval-freq", type=nonneg_int, metavar="N", help="EvalCallback every N env steps, 0 = off (default: total/40)")
     g.add_argument("--eval-episodes", type=positive_int, metavar="N", help="held-out scenarios per evaluation (default: 16)")
+    g.add_argument("--eval-env-kwargs", type=json_mapping, metavar="JSON",
+                   help="env options of the EvalCallback and the final evaluation, merged over the training env_kwargs, e.g. "
+                        "'{\"well_pool\": null}' (DrillStringWells-v0 trained on a well pool: evaluate on wells drawn afresh)")
     g.add_argument("--eval-seed", type=nonneg_int, metavar="S",
                    help=f"seed of the EvalCallback scenarios, the same at every evaluation (default: {EVAL_SEED})")
     g.add_argument("--checkpoint-freq", type=positive_int, metavar="N", help="checkpoint every N env steps (default: total/20)")

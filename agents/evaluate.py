@@ -52,6 +52,7 @@ from typing import TYPE_CHECKING, Any
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
+from drill_env.envs.wells_env import WELLS_OPTIONS
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -145,7 +146,7 @@ def policy_entry(policy: Any, name: str | None = None, env_id: str | None = None
 AGENT_OPTIONS = ("drive", "control_dt", "max_episode_steps", "action_mode", "downhole", "rpm_band", "wob_band_kn", "rpm_rate",
                  "wob_rate_kn")
 #: keywords of gym.make / the wells env that are not EnvConfig options
-NON_ENV_OPTIONS = ("max_episode_steps", "render_mode", "well_ranges", "physics_cache")
+NON_ENV_OPTIONS = ("max_episode_steps", "render_mode") + WELLS_OPTIONS
 
 
 def env_options(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:

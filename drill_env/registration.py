@@ -5,11 +5,11 @@
 * ``DrillStringWells-v0``: the finite-element string on a well drawn by :mod:`drill_env.wells` every
   episode (or one pinned well), :class:`drill_env.envs.wells_env.DrillStringWellsEnv`.
 
-All have ``max_episode_steps = 3000`` (30 s at the default 0.01 s control interval); the first two
-have a native batched ``vector_entry_point`` (:class:`drill_env.vector_env.DrillStringVectorEnv`),
-the wells env none yet (each sub-env would simulate its own well: ``gym.make_vec`` then builds a
-synchronous vector env, and :func:`drill_env.sb3.make_sb3_vec_env` refuses it). Subprocess
-workers that have not imported ``drill_env`` can use ``gym.make("drill_env:DrillString-v0")``.
+All have ``max_episode_steps = 3000`` (30 s at the default 0.01 s control interval) and a native
+batched ``vector_entry_point``: :class:`drill_env.vector_env.DrillStringVectorEnv` for the first
+two, :class:`drill_env.vector_env.DrillStringWellsVectorEnv` (every sub-env on its own well) for
+the wells env. Subprocess workers that have not imported ``drill_env`` can use
+``gym.make("drill_env:DrillString-v0")``.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ def register_envs() -> None:
         gym.register(
             id=WELLS_ENV_ID,
             entry_point="drill_env.envs.wells_env:DrillStringWellsEnv",
+            vector_entry_point="drill_env.vector_env:DrillStringWellsVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
             kwargs={"model": "fe"},
         )

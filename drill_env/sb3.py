@@ -121,8 +121,8 @@ def make_sb3_vec_env(env_id: str = "DrillString-v0", num_envs: int = 8, seed: in
 
     spec = gym.spec(env_id)
     if spec.vector_entry_point is None:
-        raise ValueError(f"{env_id!r} has no native batched env (DrillStringWells-v0: its sub-envs would each simulate their "
-                         f"own well, not batched yet); use SB3's DummyVecEnv of single envs (train.py: vec_env: dummy)")
+        raise ValueError(f"{env_id!r} has no native batched env (vector_entry_point); use SB3's DummyVecEnv of single envs "
+                         f"(train.py: --vec-env dummy)")
     venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
     env = SB3VecEnv(venv.unwrapped if hasattr(venv, "unwrapped") else venv)
     if seed is not None:

@@ -1,14 +1,20 @@
-"""Native batched ``DrillString-v0`` / ``DrillStringLumped-v0``: ``N`` simulations stepped by one
-numba call parallel over cores (``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``).
+"""Native batched drillstring environments: ``N`` simulations stepped by one numba call parallel
+over cores (``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``).
+
+* :class:`DrillStringVectorEnv`: ``DrillString-v0`` / ``DrillStringLumped-v0``, every sub-env on the
+  configured string;
+* :class:`DrillStringWellsVectorEnv`: ``DrillStringWells-v0``, every sub-env on its own well (drawn,
+  pooled or pinned per episode as the single env does), strings of different sizes in one call.
 
 Sub-environment ``i`` owns its ``np_random`` (seeded ``seed + i`` like Gymnasium's sync vector env)
-and runs exactly the floating-point operations of a single :class:`~drill_env.envs.DrillStringEnv`,
-so for the same seeds the batch reproduces ``N`` single environments bit for bit (with a manual
-reset after each episode end). Autoreset: ``AutoresetMode.SAME_STEP`` — a sub-environment whose
-episode ends is reset within the same ``step``; the returned observation is the first of the new
-episode, the last one of the old episode is in ``info["final_obs"]`` and its info in
-``info["final_info"]`` (masks ``info["_final_obs"]``). The time limit (``max_episode_steps``, from the
-registration) truncates inside the batch.
+and runs exactly the floating-point operations of a single env, so for the same seeds the batch
+reproduces ``N`` single environments bit for bit (with a manual reset after each episode end). The
+systems share padded storage (:func:`drill_env.envs.kernel.env_step_batch`): a row per sub-env, as
+long as the largest string met so far (it grows when a longer well comes). Autoreset:
+``AutoresetMode.SAME_STEP`` — a sub-environment whose episode ends is reset within the same
+``step``; the returned observation is the first of the new episode, the last one of the old episode
+is in ``info["final_obs"]`` and its info in ``info["final_info"]`` (masks ``info["_final_obs"]``).
+The time limit (``max_episode_steps``, from the registration) truncates inside the batch.
 """
 
 from __future__ import annotations
@@ -31,7 +37,9 @@ from .envs.spec import INFO_ALIASES, TERM_KEYS
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-__all__ = ["DrillStringVectorEnv"]
+    from .system import DrillSystem
+
+__all__ = ["DrillStringVectorEnv", "DrillStringWellsVectorEnv"]
 
 
 class DrillStringVectorEnv(VectorEnv):
@@ -40,15 +48,15 @@ class DrillStringVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
-        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        if not isinstance(num_envs, (int, np.integer)) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs = {num_envs!r} must be a positive integer")
         if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
             raise ValueError(f"max_episode_steps = {max_episode_steps!r} must be a positive integer or None")
         if render_mode is not None:
             raise ValueError("the batched environment does not render (render_mode must be None); render a single env")
-        self.config = make_env_config(**kwargs)
-        self.physics = ph = Physics(self.config)
         self.num_envs = n = int(num_envs)
+        self.config = make_env_config(**kwargs)
+        self.physics = ph = self._initial_physics()
         self.max_episode_steps = max_episode_steps
         self.render_mode = None
         self.single_observation_space = ph.observation_space()
@@ -56,12 +64,11 @@ class DrillStringVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = batch_space(self.single_action_space, n)
         t = ph.template
-        self._state = np.zeros((n, t.state.size))
-        self._surf = np.zeros((n, t.surface.size))
+        # per sub-env, the same size whatever the string
         self._acc = np.zeros((n, ig.N_ACC))
         self._p = np.zeros((n, ig.P_SIZE))
         self._law = np.zeros((n, t.law_arr.size))
-        self.systems = [ph.new_system(self._state[i], self._surf[i], self._acc[i], self._p[i], self._law[i]) for i in range(n)]
+        self._ep = np.zeros((n, K.E_SIZE))
         self._es = np.zeros((n, ph.es_size))
         self._obs = np.zeros((n, ph.n_obs), np.float32)
         self._dbuf = np.zeros((n, ph.dbuf_rows, K.N_DOWN))
@@ -73,7 +80,60 @@ class DrillStringVectorEnv(VectorEnv):
         self._out = np.zeros((0, ig.N_CHANNELS))
         self._elapsed = np.zeros(n, np.int64)
         self._rngs = [np.random.default_rng() for _ in range(n)]
+        # padded per string size: (axial nodes, torsion nodes, state length, surface length) of each row
+        self._dims = np.zeros((n, 4), np.int64)
+        self._axial = np.zeros((n, 0))
+        self._torsion = np.zeros((n, 0))
+        self._state = np.zeros((n, 0))
+        self._surf = np.zeros((n, 0))
+        self.sub_env_physics: list[Physics] = [ph] * n
+        self.systems: list[DrillSystem] = [None] * n  # type: ignore[list-item]
+        for i in range(n):
+            self._install(i, ph)
         self._needs_reset = True
+
+    # ------------------------------------------------------------------ storage
+    def _initial_physics(self) -> Physics:
+        """The physics every sub-env starts on (``DrillString-v0``: the one it keeps)."""
+        return Physics(self.config)
+
+    @staticmethod
+    def _sizes(ph: Physics) -> tuple[int, int, int, int]:
+        t = ph.template
+        return t.na, t.nt, t.state.size, t.surface.size
+
+    def _grow(self, sizes: tuple[int, int, int, int]) -> None:
+        """Widen the padded rows to hold a string of ``sizes`` (copying the rows, re-pointing the systems)."""
+        na, nt, ss, sf = sizes
+        want = (ig.M_ROWS * na, ig.M_ROWS * nt, ss, sf)
+        names = ("_axial", "_torsion", "_state", "_surf")
+        if all(getattr(self, nm).shape[1] >= w for nm, w in zip(names, want)):
+            return
+        for nm, w in zip(names, want):
+            old = getattr(self, nm)
+            if old.shape[1] < w:
+                new = np.zeros((self.num_envs, w))
+                new[:, : old.shape[1]] = old
+                setattr(self, nm, new)
+        for i, s in enumerate(self.systems):
+            if s is not None:
+                s.state = self._state[i, : self._dims[i, 2]]
+                s.surface = self._surf[i, : self._dims[i, 3]]
+
+    def _install(self, i: int, ph: Physics) -> None:
+        """Put sub-env ``i`` on the string of ``ph``: its chains and parameters into row ``i``, a new system on views of it."""
+        sizes = self._sizes(ph)
+        self._grow(sizes)
+        na, nt, ss, sf = sizes
+        t = ph.template
+        self._axial[i, : ig.M_ROWS * na] = t.axial_arr.ravel()
+        self._torsion[i, : ig.M_ROWS * nt] = t.torsion_arr.ravel()
+        self._dims[i] = sizes
+        self._ep[i] = ph.ep
+        self._state[i] = 0.0
+        self._surf[i] = 0.0
+        self.systems[i] = ph.new_system(self._state[i, :ss], self._surf[i, :sf], self._acc[i], self._p[i], self._law[i])
+        self.sub_env_physics[i] = ph
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -82,10 +142,13 @@ class DrillStringVectorEnv(VectorEnv):
         every scenario draw and observation noise of sub-environment ``i`` comes from the ``i``-th."""
         return self._rngs
 
+    def _reset_sub(self, i: int, options: dict[str, Any] | None) -> dict[str, Any]:
+        """Draw sub-env ``i``'s episode, warm up and write its first observation; the reset info."""
+        return self.physics.reset_system(self.systems[i], self._es[i], self._obs[i], self._dbuf[i], self._rngs[i], options)
+
     def _reset_one(self, i: int, options):
-        s = self.systems[i]
-        info = self.physics.reset_system(s, self._es[i], self._obs[i], self._dbuf[i], self._rngs[i], options)
-        self.physics.add_noise(self._obs[i], self._rngs[i])
+        info = self._reset_sub(i, options)
+        self.sub_env_physics[i].add_noise(self._obs[i], self._rngs[i])
         self._elapsed[i] = 0
         return info
 
@@ -130,17 +193,15 @@ class DrillStringVectorEnv(VectorEnv):
             a[:] = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
         except (ValueError, TypeError):
             raise ValueError(bad_action_message(actions, (self.num_envs, 2), "actions")) from None
-        ph = self.physics
-        t = ph.template
-        K.env_step_batch(self._p, self._law, t.axial_arr, t.torsion_arr, self._state, self._surf, self._acc, self._ctrl, self._es, ph.ep, a,
-                         self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
+        K.env_step_batch(self._p, self._law, self._axial, self._torsion, self._dims, self._state, self._surf, self._acc, self._ctrl,
+                         self._es, self._ep, a, self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
         codes = self._codes
         if (codes < 0).any():
             bad = np.flatnonzero(codes < 0).tolist()
             raise ValueError(f"actions of sub-environments {bad} are not finite (NaN or infinite values are not allowed); "
                              f"the batch is now inconsistent, reset it")
-        if ph.ecfg.obs_noise > 0.0:
-            for i in range(self.num_envs):
+        if self.physics.ecfg.obs_noise > 0.0:
+            for i, ph in enumerate(self.sub_env_physics):
                 ph.add_noise(self._obs[i], self._rngs[i], self._es[i])
         tm = self._terms
         rewards = tm[:, K.R_TOTAL].copy()
@@ -184,13 +245,46 @@ class DrillStringVectorEnv(VectorEnv):
 
     def __getstate__(self):
         d = self.__dict__.copy()
-        d.pop("systems")
+        d.pop("systems")  # views into the batch storage: rebuilt on it
         return d
 
     def __setstate__(self, d):
         self.__dict__.update(d)
-        ph = self.physics
-        self.systems = [ph.new_system(self._state[i], self._surf[i], self._acc[i], self._p[i].copy(), self._law[i]) for i in range(self.num_envs)]
-        for i, s in enumerate(self.systems):
+        self.systems = []
+        for i, ph in enumerate(self.sub_env_physics):
+            _, _, ss, sf = self._dims[i]
+            s = ph.new_system(self._state[i, :ss], self._surf[i, :sf], self._acc[i], self._p[i].copy(), self._law[i])
             s.p = self._p[i]
             s.law_arr = self._law[i]
+            self.systems.append(s)
+
+
+class DrillStringWellsVectorEnv(DrillStringVectorEnv):
+    """``num_envs`` sub-envs of ``DrillStringWells-v0`` in one batch, each on its own well (options:
+    those of :class:`~drill_env.envs.wells_env.DrillStringWellsEnv`; the well source, its pool and its
+    physics cache are shared by the sub-envs, the random numbers are each sub-env's own)."""
+
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None,
+                 well_ranges: Any = None, physics_cache: int = 4, well_pool: Any = None, well_pool_seed: int = 0,
+                 start_phases: int = 8, **kwargs: Any) -> None:
+        self._source_args = dict(well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
+                                 well_pool_seed=well_pool_seed, start_phases=start_phases)
+        super().__init__(num_envs, max_episode_steps, render_mode, **kwargs)
+
+    def _initial_physics(self) -> Physics:
+        from .envs.wells_env import WellSource
+
+        args = self._source_args
+        del self._source_args
+        # every sub-env's current well stays cached (its warm starts with it)
+        if type(args["physics_cache"]) is int and args["physics_cache"] >= 1:
+            args["physics_cache"] = max(args["physics_cache"], 2 * self.num_envs)
+        self.source = WellSource(self.config, **args)
+        return self.source.initial_physics()
+
+    def _reset_sub(self, i: int, options: dict[str, Any] | None) -> dict[str, Any]:
+        rng = self._rngs[i]
+        ph, scenario, phases, desc = self.source.choose(options, rng)
+        if ph is not self.sub_env_physics[i]:
+            self._install(i, ph)
+        return self.source.reset(ph, self.systems[i], self._es[i], self._obs[i], self._dbuf[i], rng, scenario, phases, desc)

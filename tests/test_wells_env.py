@@ -101,11 +101,102 @@ def test_gymnasium_and_sb3_check_env():
     sb3.check_env(env.unwrapped, warn=True)
 
 
-def test_no_native_batch_across_wells():
+@pytest.fixture(scope="module")
+def small_pool():
+    """Three generator wells of 1.0-2.5 km (different meshes: the batch pads)."""
+    from drill_env.envs.wells_env import draw_pool
+
+    pool = draw_pool(3, seed=11, depth_m=(1000.0, 2500.0))
+    assert len({sum(w.description["elements"]) for w in pool}) == 3
+    return pool
+
+
+def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool):
+    # sub-env i of the batch (different wells, padded storage, autoreset) = a single env seeded seed + i
+    from drill_env.vector_env import DrillStringWellsVectorEnv
+
+    kw = dict(well_pool=small_pool, control_dt=0.05, drive="z_torque", max_episode_steps=40)
+    n, steps = 3, 90
+    venv = gym.make_vec(WELLS, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    assert isinstance(venv.unwrapped, DrillStringWellsVectorEnv)
+    acts = np.random.default_rng(5).uniform(-1.2, 1.2, (steps, n, 2))
+    obs, infos = venv.reset(seed=30)
+    b_obs, b_rew, b_final, wells = [obs], [], [], set()
+    for a in acts:
+        obs, rew, te, tr, info = venv.step(a)
+        b_obs.append(obs)
+        b_rew.append(rew)
+        b_final.append([info["final_obs"][i] if (te | tr)[i] else None for i in range(n)])
+    wells = {int(k) for k in venv.unwrapped._dims[:, 0]}
+    assert len(wells) >= 2  # strings of different sizes in one batch
+    for i in range(n):
+        env = gym.make(WELLS, **kw)
+        o, info = env.reset(seed=30 + i)
+        assert info["well"]["source"] == "pool" and 0 <= info["well"]["pool_index"] < 3
+        np.testing.assert_array_equal(o, b_obs[0][i])
+        for k, a in enumerate(acts[:, i]):
+            o, r, te, tr, _ = env.step(a)
+            assert r == b_rew[k][i]
+            if te or tr:
+                np.testing.assert_array_equal(o, b_final[k][i])
+                o, _ = env.reset()
+            np.testing.assert_array_equal(o, b_obs[k + 1][i])
+
+
+def test_sb3_adapter_takes_the_wells_batch(small_pool):
     from drill_env.sb3 import make_sb3_vec_env
 
-    with pytest.raises(ValueError, match="no native batched env"):
-        make_sb3_vec_env(WELLS, num_envs=2)
+    venv = make_sb3_vec_env(WELLS, num_envs=2, seed=0, well_pool=small_pool, max_episode_steps=5)
+    obs = venv.reset()
+    assert obs.shape == (2, 24)
+    for _ in range(5):
+        obs, rew, done, infos = venv.step(np.zeros((2, 2)))
+    assert done.all() and all("terminal_observation" in i for i in infos) and np.isfinite(rew).all()
+
+
+def test_pool_warm_starts_are_cached_and_exact(small_pool):
+    # a pooled well's warm-up is simulated once; a restored one gives the same episode bit for bit
+    well = small_pool[0]
+    fresh = gym.make(WELLS, well_pool=[well], start_phases=1, max_episode_steps=20)
+    o1, i1 = fresh.reset(seed=4)
+    ph = fresh.unwrapped.physics
+    assert len(ph.warm_cache) == 1 and i1["warmup_status"] in ("stick-slip", "no stick")
+    traj1 = [fresh.step([0.4, -0.3])[0] for _ in range(10)]
+    o2, i2 = fresh.reset(seed=4)  # restored from the cache
+    assert len(ph.warm_cache) == 1 and i2["warmup_time"] == i1["warmup_time"]
+    np.testing.assert_array_equal(o1, o2)
+    np.testing.assert_array_equal(traj1, [fresh.step([0.4, -0.3])[0] for _ in range(10)])
+    # the same pinned well without a pool (no cache yet): the same warm-up
+    pinned = gym.make(WELLS, max_episode_steps=20)
+    o3, i3 = pinned.reset(seed=4, options={"well": well})
+    assert i3["warmup_time"] == i1["warmup_time"] and i3["well"]["source"] == "option"
+    np.testing.assert_array_equal(o3[:19], o1[:19])
+    # start phases: later points of the stick-slip cycle
+    phased = gym.make(WELLS, well_pool=[well], start_phases=4, max_episode_steps=20)
+    times = {}
+    for seed in range(12):
+        _, info = phased.reset(seed=seed)
+        times[round(info["warmup_time"], 6)] = info
+    f1 = phased.unwrapped.physics.well_context["well_f1"]
+    t = sorted(times)
+    assert len(t) >= 3 and t[0] == pytest.approx(i1["warmup_time"])
+    assert t[-1] - t[0] <= 0.75 / f1 + 0.01 and np.allclose(np.diff(t) * f1 * 4, np.round(np.diff(t) * f1 * 4), atol=0.02)
+
+
+@pytest.mark.parametrize("kw, msg", [
+    ({"well_pool": 0}, r"well_pool = 0 must be a number of wells \(1 <= well_pool <= 4096\)"),
+    ({"well_pool": "ten"}, "well_pool = 'ten' must be a number of wells"),
+    ({"well_pool": [1, 2]}, "a non-empty list of drill_env.wells.Well"),
+    ({"well_pool": 2, "config": W1}, "config= and well_pool cannot both be given"),
+    ({"start_phases": 0}, r"start_phases = 0 must be an integer \(valid: 1 <= start_phases <= 64\)"),
+    ({"well_pool_seed": -1}, "well_pool_seed = -1 must be an integer"),
+    ({"physics_cache": True}, "physics_cache = True must be an integer"),
+])
+def test_bad_pool_options(kw, msg):
+    with pytest.raises(drill_env.ConfigError, match=msg):
+        gym.make(WELLS, **kw)
+    with pytest.raises(drill_env.ConfigError, match=msg):
+        gym.make_vec(WELLS, num_envs=2, vectorization_mode="vector_entry_point", **kw)
 
 
 def test_z_torque_retunes_per_well_and_mistuned_does_not():

@@ -86,7 +86,7 @@ def output_dir_problem(path: Path, option: str) -> str | None:
 def _resume_fixed(cfg: dict[str, Any]) -> dict[str, Any]:
     """Options fixed by the run's config.yaml on --resume (None: may not be given at all)."""
     return {"algo": cfg["algo"], "env_id": cfg["env_id"], "n_envs": cfg["n_envs"], "vec_env": cfg["vec_env"], "seed": cfg["seed"],
-            "eval_seed": cfg["eval"]["seed"], "config": None, "env_kwargs": None, "hyperparams": None}
+            "eval_seed": cfg["eval"]["seed"], "config": None, "env_kwargs": None, "hyperparams": None, "eval_env_kwargs": None}
 
 
 def resume_run(args: argparse.Namespace) -> tuple[dict[str, Any], Path]:

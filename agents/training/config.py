@@ -308,6 +308,13 @@ def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
     if mes is not None and (not isinstance(mes, int) or isinstance(mes, bool) or mes < 1):
         raise UsageError(f"env_kwargs: max_episode_steps = {mes!r} must be a positive integer")
     kw.pop("render_mode", None)
+    from drill_env.envs.wells_env import WELLS_OPTIONS
+
+    extra = [k for k in WELLS_OPTIONS if k in kw]
+    if extra and env_id != "DrillStringWells-v0":
+        raise UsageError(f"env_kwargs: {', '.join(extra)} are options of DrillStringWells-v0, not of {env_id}")
+    for k in WELLS_OPTIONS:  # checked when the env is built (a pool is drawn then)
+        kw.pop(k, None)
     spec_kwargs = dict(gym.spec(env_id).kwargs)
     spec_kwargs.update(kw)
     try:
@@ -344,6 +351,9 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     if args.env_kwargs:
         env_kwargs.update(args.env_kwargs)
     check_env_kwargs(env_id, env_kwargs)
+    eval_env_kwargs = dict(getattr(args, "eval_env_kwargs", None) or {})
+    if eval_env_kwargs:
+        check_env_kwargs(env_id, {**env_kwargs, **eval_env_kwargs})
     total = args.total_timesteps or section.pop("n_timesteps", None)
     section.pop("n_timesteps", None)
     if total is None:
@@ -371,7 +381,7 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         "normalize": plain(normalize) if normalize else False,
         "policy_kwargs": policy_kwargs,
         "hyperparams": section,
-        "eval": {"freq": int(eval_freq), "episodes": args.eval_episodes, "seed": args.eval_seed},
+        "eval": {"freq": int(eval_freq), "episodes": args.eval_episodes, "seed": args.eval_seed, "env_kwargs": plain(eval_env_kwargs)},
         "checkpoint_freq": int(ckpt_freq),
         "final_eval": {"enabled": args.final_eval is not False,
                        "episodes": args.final_eval_episodes if args.final_eval_episodes is not None else DEFAULT_FINAL_EVAL_EPISODES,

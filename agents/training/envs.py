@@ -55,7 +55,8 @@ def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[V
     ev: VecEnv | None = None
     if eval_env and cfg["eval"]["freq"] > 0:
         n_eval = max(1, min(cfg["eval"]["episodes"], 16))
-        base = make_vec_env(cfg["vec_env"], cfg["env_id"], n_eval, cfg["eval"]["seed"], kw)
+        eval_kw = {**kw, **(cfg["eval"].get("env_kwargs") or {})}
+        base = make_vec_env(cfg["vec_env"], cfg["env_id"], n_eval, cfg["eval"]["seed"], eval_kw)
         ev = VecMonitor(ReseedOnReset(base, cfg["eval"]["seed"]))
         if norm:
             ev = VecNormalize(ev, training=False, norm_obs=norm.get("norm_obs", True), norm_reward=False,

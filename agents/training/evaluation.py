@@ -88,7 +88,8 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
 
     run_dir = Path(run_dir)
     cfg = yaml.safe_load((run_dir / "config.yaml").read_text())
-    ctrl_kwargs = {k: v for k, v in (cfg.get("env_kwargs") or {}).items() if k not in AGENT_ONLY_ENV_KEYS}
+    run_kwargs = {**(cfg.get("env_kwargs") or {}), **((cfg.get("eval") or {}).get("env_kwargs") or {})}
+    ctrl_kwargs = {k: v for k, v in run_kwargs.items() if k not in AGENT_ONLY_ENV_KEYS}
     files = {ext: run_dir / f"evaluation.{ext}" for ext in ("json", "csv", "png", "txt")}
     cmd = ["python", "-m", "agents.evaluate", "--controllers", controllers, "--model", str(run_dir), "--algo", cfg["algo"],
            "--episodes", str(episodes), "--seed", str(seed), "--env-id", cfg["env_id"]]
@@ -99,7 +100,7 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
         names = (_all_controllers(ctrl_mod, ctrl_kwargs) if controllers == "all"
                  else [c.strip() for c in controllers.split(",") if c.strip()])
         entries = [ev_mod.controller_entry(c, cfg["env_id"], ctrl_kwargs) for c in names]
-        entries.append(ev_mod.model_entry(str(run_dir), cfg["algo"]))
+        entries.append(ev_mod.model_entry(str(run_dir), cfg["algo"], cfg["env_id"], ctrl_kwargs))
         ev = ev_mod.evaluate(entries, episodes, seed, ev_mod.DEFAULT_SETTLE, progress=not quiet)
         text = f"{ev_mod.describe_metrics(ev)}\n\n{ev_mod.format_table(ev)}\n"
         files["txt"].write_text(text)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections import OrderedDict
 from typing import Any
 from collections.abc import Mapping
 
@@ -26,6 +27,8 @@ __all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KE
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
+#: warm-up end states kept per physics (:attr:`Physics.warm_cache`): a well pool's phases, a pinned scenario
+WARM_CACHE_SIZE = 32
 
 # observation scales (drill_env.envs.spec.SCALES)
 SCALE_OMEGA = spec.SCALES["speed"]  # rad/s (95.5 rpm)
@@ -162,6 +165,8 @@ class Physics:
         self.dbuf_rows = nd + 1
         self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
         self.measured_surface = self.measured < K.N_SURFACE  # mask of the measured entries that are surface ones
+        #: end states of wholly pinned warm-ups (:meth:`reset_system`), most recent last
+        self.warm_cache: OrderedDict[tuple, tuple] = OrderedDict()
 
     def description(self) -> dict[str, Any]:
         """:func:`drill_env.wells.describe_config` of the simulated configuration (computed once)."""
@@ -232,61 +237,124 @@ class Physics:
 
     # ------------------------------------------------------------------ reset
     def reset_system(self, s: DrillSystem, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, rng: np.random.Generator,
-                     options: Mapping[str, Any] | None, lift_ok: bool = False) -> dict[str, Any]:
+                     options: Mapping[str, Any] | None, lift_ok: bool = False, phases: int = 1) -> dict[str, Any]:
         """Draw a scenario from ``rng`` (pinned by ``options``), simulate the warm-up, prime ``es``,
         ``dbuf`` and write the first observation to ``obs``. Returns the scenario (for ``info``).
         ``lift_ok``: a warm-up in which the bit leaves the rock goes on (a well whose operating point
-        bounces) instead of being redrawn; ``terminate_on_bounce`` still stops it."""
+        bounces) instead of being redrawn; ``terminate_on_bounce`` still stops it.
+
+        ``phases`` > 1 (a well pool): the warm-up goes on at the nominal set-points for ``j/phases``
+        of the first torsional period ``1/f_1``, ``j`` drawn from ``rng`` (``integers(phases)``, after
+        the scenario draw), so that the episodes on one well start at different points of its
+        stick-slip cycle. A warm-up whose scenario is wholly pinned (every quantity in ``options``,
+        as on a pinned or pooled well) is deterministic: its end state is kept (:attr:`warm_cache`,
+        the last :data:`WARM_CACHE_SIZE`) and restored the next time instead of simulated again, with
+        the same numbers bit for bit."""
         ecfg = self.ecfg
         opts = self.check_options(options)
         warm = bool(opts.get("warmup", ecfg.warmup))
         ranges = (ecfg.rpm_range, ecfg.wob_kn_range, ecfg.epsilon_mpa_range, ecfg.mu_range, ecfg.perturbation_range)
-        n = self.n_steps
-        stiff = self.stiff_gains
         status = "steady"
         attempts = ecfg.warmup_attempts if warm else 1
         free = [k for k in SCENARIO_KEYS if k not in opts]
+        if warm and not free:
+            # a wholly pinned scenario: one attempt, deterministic, so its end state is cached
+            rng.random(5)  # the draw an attempt makes (and the pinned values override): the same stream either way
+            draw = {k: float(opts[k]) for k in SCENARIO_KEYS}
+            phase = int(rng.integers(phases)) if phases > 1 else 0
+            st, status = self._cached_warmup(s, draw, lift_ok, phase, phases)
+            return self._start(s, es, obs, dbuf, draw, st, status, 0)
         for attempt in range(attempts):
             u = rng.random(5)
             draw = {k: lo + (hi - lo) * ui for k, (lo, hi), ui in zip(SCENARIO_KEYS, ranges, u)}
             draw.update({k: float(opts[k]) for k in SCENARIO_KEYS if k in opts})
             if not warm:
                 draw["perturbation"] = float(opts.get("perturbation", ecfg.steady_perturbation))
-            s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])
-            if s._law_view is not None:
-                s._law_view[:] = s.law_arr
-                s.law_arr = s._law_view
-            if self.drive_gains is not None:
-                s.set_drive(stiff[0], stiff[1], 0.0, 1.0)
-            omega = draw["rpm"] * RPM
-            wob = draw["wob_kn"] * 1e3
-            st = s.reset_steady(wob, omega, draw["perturbation"])
-            hook = st.hook_load
-            if not warm:
+                st = self._steady_start(s, draw)
                 break
-            t_stick = None
-            chunk = int(round(1.0 / s.dt))
-            t_end = ecfg.warmup_max
-            lifted = False  # a warm-up in which the bit leaves the rock is redrawn
-            while s.time < t_end - 1e-9 and not lifted:
-                s.advance(chunk, omega, hook)
-                lifted = s.stopped or (s.acc[ig.A_OFF_BOTTOM] > 0 and not lift_ok)
-                if t_stick is None and s.acc[ig.A_STUCK] > 0:
-                    t_stick = s.time
-                    t_end = min(t_end, s.time) + ecfg.warmup_settle
-            if not lifted and t_stick is not None:
-                status = "stick-slip"
+            st, status = self._warm_attempt(s, draw, lift_ok, last=attempt == attempts - 1 or not free)
+            if status != "redraw":
                 break
-            last = attempt == attempts - 1 or not free
-            if last:
-                if lifted:
-                    # no redraw left: start from steady drilling with the last draw instead
-                    st = s.reset_steady(wob, omega, ecfg.steady_perturbation)
-                    draw["perturbation"] = float(ecfg.steady_perturbation)  # what the episode starts from
-                    status = "bounced; steady start"
-                else:
-                    status = "no stick"
-                break
+        return self._start(s, es, obs, dbuf, draw, st, status, attempt)
+
+    def _steady_start(self, s: DrillSystem, draw: dict[str, float]) -> Any:
+        """Set the scenario's rock, the stiff drive and steady drilling plus its perturbation."""
+        s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])
+        if s._law_view is not None:
+            s._law_view[:] = s.law_arr
+            s.law_arr = s._law_view
+        if self.drive_gains is not None:
+            s.set_drive(self.stiff_gains[0], self.stiff_gains[1], 0.0, 1.0)
+        return s.reset_steady(draw["wob_kn"] * 1e3, draw["rpm"] * RPM, draw["perturbation"])
+
+    def _warm_attempt(self, s: DrillSystem, draw: dict[str, float], lift_ok: bool, last: bool) -> tuple[Any, str]:
+        """One warm-up attempt: at the nominal set-points with the stiff drive, in 1 s chunks until the
+        first torsional stick plus ``warmup_settle`` (waiting at most ``warmup_max``). Returns the
+        steady state and the status: ``"stick-slip"``, ``"redraw"`` (it left the rock or never stuck
+        and ``last`` is false), else ``"bounced; steady start"`` (restarted in steady drilling; the
+        draw's perturbation is set to that start's) or ``"no stick"``."""
+        ecfg = self.ecfg
+        st = self._steady_start(s, draw)
+        omega, hook = draw["rpm"] * RPM, st.hook_load
+        t_stick = None
+        chunk = int(round(1.0 / s.dt))
+        t_end = ecfg.warmup_max
+        lifted = False  # a warm-up in which the bit leaves the rock is redrawn
+        while s.time < t_end - 1e-9 and not lifted:
+            s.advance(chunk, omega, hook)
+            lifted = s.stopped or (s.acc[ig.A_OFF_BOTTOM] > 0 and not lift_ok)
+            if t_stick is None and s.acc[ig.A_STUCK] > 0:
+                t_stick = s.time
+                t_end = min(t_end, s.time) + ecfg.warmup_settle
+        if not lifted and t_stick is not None:
+            return st, "stick-slip"
+        if not last:
+            return st, "redraw"
+        if lifted:
+            # no redraw left: start from steady drilling with the last draw instead
+            st = s.reset_steady(draw["wob_kn"] * 1e3, omega, ecfg.steady_perturbation)
+            draw["perturbation"] = float(ecfg.steady_perturbation)  # what the episode starts from
+            return st, "bounced; steady start"
+        return st, "no stick"
+
+    def _cached_warmup(self, s: DrillSystem, draw: dict[str, float], lift_ok: bool, phase: int, phases: int) -> tuple[Any, str]:
+        """The warm-up of a wholly pinned scenario (:meth:`_warm_attempt`, a single attempt) continued
+        ``phase/phases`` of the first torsional period at the nominal set-points; restored from
+        :attr:`warm_cache` when it was simulated before. Returns the steady state and the status."""
+        key = (tuple(draw[k] for k in SCENARIO_KEYS), bool(lift_ok), phase, phases)
+        hit = self.warm_cache.get(key)
+        if hit is None:
+            st, status = self._warm_attempt(s, draw, lift_ok, last=True)
+            extra = int(round(phase / phases / (self.well_context["well_f1"] * s.dt))) if phases > 1 else 0
+            if extra > 0 and status == "stick-slip" and not s.stopped:
+                s.advance(extra, draw["rpm"] * RPM, st.hook_load)
+            self.warm_cache[key] = (s.state.copy(), s.surface.copy(), s.p.copy(), s.law_arr.copy(), st, status)
+            while len(self.warm_cache) > WARM_CACHE_SIZE:
+                self.warm_cache.popitem(last=False)
+            return st, status
+        self.warm_cache.move_to_end(key)
+        state, surface, p, law, st, status = hit
+        s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])  # the configuration's rock (cfg, law, constants)
+        if s._law_view is not None:
+            s.law_arr = s._law_view
+        s.law_arr[:] = law
+        s.state[:] = state
+        s.surface[:] = surface
+        s.p[:] = p
+        s.steady = st
+        if status == "bounced; steady start":
+            draw["perturbation"] = float(self.ecfg.steady_perturbation)
+        return st, status
+
+    def _start(self, s: DrillSystem, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, draw: dict[str, float], st: Any,
+               status: str, attempt: int) -> dict[str, Any]:
+        """Hand over to the configured drive after the warm-up, simulate the first interval, prime the
+        env state and the telemetry buffer, write the first observation; the reset ``info``."""
+        n = self.n_steps
+        stiff = self.stiff_gains
+        omega = draw["rpm"] * RPM
+        wob = draw["wob_kn"] * 1e3
+        hook = st.hook_load
         # switch to the configured drive, continuous in motor torque
         if self.drive_gains is not None:
             kp, ki, g, tau = self.drive_gains

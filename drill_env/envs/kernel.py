@@ -319,13 +319,22 @@ def env_step(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs
 
 
 @njit(cache=True, parallel=True)
-def env_step_batch(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
-    """One control interval of ``N`` environments in parallel (leading axis ``N`` on every
-    per-system array; ``ep``, ``out`` and the model chains ``axial``, ``torsion`` are shared)."""
+def env_step_batch(p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
+    """One control interval of ``N`` environments in parallel, each with its own string (leading
+    axis ``N`` on every array but ``out``). Systems of different sizes share padded storage: row
+    ``i`` of ``axial`` / ``torsion`` holds system ``i``'s packed chain flattened (``M_ROWS × nodes``
+    values), of ``state`` / ``surf`` its state and rock surface, and ``dims[i]`` = (axial nodes,
+    torsion nodes, state length, surface length) says how much of each row is used. Each system runs
+    the floating-point operations of :func:`env_step` on C-contiguous views of its rows."""
     n = state.shape[0]
+    rows = ig.M_ROWS
     for i in prange(n):
+        na = dims[i, 0]
+        nt = dims[i, 1]
+        ax = axial[i, : rows * na].reshape((rows, na))
+        to = torsion[i, : rows * nt].reshape((rows, nt))
         codes[i] = _env_step_one(
-            p[i], law[i], axial, torsion, state[i], surf[i], acc[i], ctrl[i], es[i], ep,
+            p[i], law[i], ax, to, state[i, : dims[i, 2]], surf[i, : dims[i, 3]], acc[i], ctrl[i], es[i], ep[i],
             action[i], obs[i], terms[i], metrics[i], dbuf[i], out,
         )
 

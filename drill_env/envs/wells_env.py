@@ -5,23 +5,30 @@ from __future__ import annotations
 import json
 import math
 from collections import OrderedDict
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .. import wells as W
 from ..config import ConfigError, DrillConfig, load_config
 from ..units import rpm_to_rad
 from . import spec
+from .config import EnvConfig
 from .core import Physics
 from .drill_string import DrillStringEnv
 
-__all__ = ["DrillStringWellsEnv", "as_well_config"]
+__all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool"]
 
 #: operating-point searches on a pinned well before it falls back to the configuration's ``operation``
 OPERATING_POINT_SEARCHES = 8
 #: warm-up perturbation κ Ω_0/ω_1 [rad] of that fallback (the middle of the generator's κ range)
 FALLBACK_KAPPA = 0.45
+#: the keywords of the wells env that are not :class:`~drill_env.envs.config.EnvConfig` options
+WELLS_OPTIONS = ("well_ranges", "physics_cache", "well_pool", "well_pool_seed", "start_phases")
+#: largest well pool drawn by number (each well takes about 0.3 s to draw)
+MAX_POOL = 4096
 
 
 def as_well_config(value: Any, what: str) -> DrillConfig:
@@ -35,6 +42,137 @@ def as_well_config(value: Any, what: str) -> DrillConfig:
             raise ValueError(f"{what} = {str(value)!r}: no such YAML file")
         return load_config(value)
     raise ValueError(f"{what} must be a YAML path, a DrillConfig or a drill_env.wells.Well, got {type(value).__name__}")
+
+
+
+
+def draw_pool(n: int, seed: int = 0, progress: bool = False, **ranges: Any) -> list[W.Well]:
+    """``n`` wells of the generator drawn from ``np.random.default_rng(seed)`` (a well pool): the
+    same ``(n, seed, ranges)`` give the same wells, whatever env uses them."""
+    from tqdm import tqdm
+
+    rng = np.random.default_rng(seed)
+    return [W.draw_well(rng, **ranges) for _ in tqdm(range(n), desc="well pool", unit="well", disable=not progress, leave=False)]
+
+
+def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo or (hi is not None and value > hi):
+        rng = f"{lo} <= {name} <= {hi}" if hi is not None else f"an integer >= {lo}"
+        raise ConfigError(f"{name} = {value!r} must be an integer (valid: {rng})")
+    return int(value)
+
+
+class WellSource:
+    """Where an env's episodes get their well: the generator (a new well per reset), a pinned
+    configuration (``config=``; the generator picks its operating points) or a pool of wells drawn
+    once (``well_pool``; a reset picks one), and the physics of each well (an LRU cache). One source
+    serves :class:`DrillStringWellsEnv` and every sub-env of its native batch
+    (:class:`drill_env.vector_env.DrillStringWellsVectorEnv`); every random number comes from the
+    generator passed to :meth:`choose`, the sub-env's ``np_random``."""
+
+    def __init__(self, ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
+                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8) -> None:
+        physics_cache = _check_int("physics_cache", physics_cache, 1)
+        if well_ranges is not None and not isinstance(well_ranges, Mapping):
+            raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
+        self.ecfg = ecfg
+        self.well_ranges = dict(well_ranges or {})
+        self.ranges = W._check_ranges({k: tuple(v) if isinstance(v, list) else v for k, v in self.well_ranges.items()})
+        self.well_pool_seed = _check_int("well_pool_seed", well_pool_seed, 0)
+        self.start_phases = _check_int("start_phases", start_phases, 1, 64)
+        c = ecfg.config
+        self.pinned: DrillConfig | None = None if c is None else as_well_config(c, "config")
+        self.pool: list[W.Well] | None = None
+        if well_pool is not None:
+            if self.pinned is not None:
+                raise ConfigError("config= and well_pool cannot both be given: config pins one well, well_pool draws several")
+            number = isinstance(well_pool, (int, np.integer)) and not isinstance(well_pool, bool)
+            if number and 1 <= well_pool <= MAX_POOL:
+                n = int(well_pool)
+                self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
+            elif not number and isinstance(well_pool, Sequence) and well_pool and all(isinstance(w, W.Well) for w in well_pool):
+                self.pool = list(well_pool)
+            else:
+                raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
+                                  f"a non-empty list of drill_env.wells.Well, or None")
+        size = max(physics_cache, len(self.pool) if self.pool else 0)
+        self.physics_cache = size
+        self._cache: OrderedDict[str, Physics] = OrderedDict()
+
+    def physics_for(self, cfg: DrillConfig | None) -> Physics:
+        """The physics of configuration ``cfg`` (None: the paper string) with the env's options,
+        from the LRU cache (``physics_cache`` wells, at least the pool)."""
+        key = "" if cfg is None else json.dumps(cfg.to_dict(), sort_keys=True, default=str)
+        ph = self._cache.get(key)
+        if ph is None:
+            ecfg = self.ecfg.model_copy(update={"config": cfg})
+            ph = Physics(ecfg, scenario_ranges=False)
+            self._cache[key] = ph
+            while len(self._cache) > self.physics_cache:
+                self._cache.popitem(last=False)
+        else:
+            self._cache.move_to_end(key)
+        return ph
+
+    def initial_physics(self) -> Physics:
+        """The physics before the first reset: the pinned well, the pool's first, else the paper
+        string (it answers the questions asked before a reset, e.g. a controller's first tuning)."""
+        return self.physics_for(self.pool[0].config if self.pool else self.pinned)
+
+    def operating_point(self, cfg: DrillConfig, rng: np.random.Generator) -> W.Well:
+        """The generator's operating point on a given well (a :class:`Well` whose ``config`` is ``cfg``)."""
+        r = self.ranges
+        for _ in range(OPERATING_POINT_SEARCHES):
+            high = bool(rng.random() < r["high_weight_share"])
+            w = W.find_operating_point(cfg, rng, high_weight=high, **self.well_ranges)
+            if w is not None:
+                return W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, {**w.description, "operating_point": "searched"})
+        rpm, wob = cfg.operation.rpm, cfg.operation.wob_kn
+        f1 = self.physics_for(cfg).well_context["well_f1"]
+        pert = FALLBACK_KAPPA * rpm_to_rad(rpm) / (2.0 * math.pi * f1)
+        return W.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
+
+    def choose(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Physics, dict[str, Any], int, dict[str, Any]]:
+        """The well of an episode from ``rng`` and the reset ``options`` (``well`` pins one): its
+        physics, the scenario options of :meth:`Physics.reset_system`, the number of start phases
+        and ``info["well"]`` without the physics' description."""
+        if options is not None and not isinstance(options, Mapping):
+            raise TypeError(f"reset options must be a mapping, got {type(options).__name__}")
+        opts = dict(options or {})
+        pin = opts.pop("well", None)
+        phases = 1
+        if pin is not None:
+            source = "option"
+            well = pin if isinstance(pin, W.Well) else self.operating_point(as_well_config(pin, "reset option well"), rng)
+        elif self.pinned is not None:
+            source = "pinned"
+            well = self.operating_point(self.pinned, rng)
+        elif self.pool is not None:
+            source = "pool"
+            k = int(rng.integers(len(self.pool)))
+            well = self.pool[k]
+            phases = self.start_phases
+        else:
+            source = "drawn"
+            well = W.draw_well(rng, **self.well_ranges)
+        ph = self.physics_for(well.config)
+        rock = well.config.rock
+        scenario: dict[str, Any] = {"rpm": well.rpm, "wob_kn": well.wob_kn, "epsilon_mpa": rock.epsilon / 1e6, "mu": rock.mu,
+                                    "perturbation": well.perturbation}
+        scenario.update(opts)
+        desc = {**well.description, "regime": well.regime, "rpm": float(well.rpm), "wob_kn": float(well.wob_kn),
+                "perturbation": float(well.perturbation), "source": source}
+        if source == "pool":
+            desc["pool_index"] = k
+        return ph, scenario, phases, desc
+
+    def reset(self, ph: Physics, system: Any, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, rng: np.random.Generator,
+              scenario: Mapping[str, Any], phases: int, desc: Mapping[str, Any]) -> dict[str, Any]:
+        """:meth:`Physics.reset_system` of the chosen well (drilling on through lift-offs in the
+        warm-up: a well's scenario is not redrawn) and its reset ``info``."""
+        info = ph.reset_system(system, es, obs, dbuf, rng, scenario, lift_ok=True, phases=phases)
+        info["well"] = {**ph.description(), **desc}
+        return info
 
 
 class DrillStringWellsEnv(DrillStringEnv):
@@ -91,8 +229,9 @@ class DrillStringWellsEnv(DrillStringEnv):
     configuration); controllers built from the env re-tune from it at their ``reset()``.
 
     Cost: a drawn well takes about 0.3 s (its operating-point search simulates warm-ups), then the
-    env's warm-up; the physics of the last ``physics_cache`` wells is kept, so a pinned well is
-    built once.
+    env's warm-up (up to 150 s simulated, over a second on a 6 km string); the physics of the last
+    ``physics_cache`` wells is kept, so a pinned well is built once. With ``well_pool`` a reset
+    restores the well's warm-up from the cache (see Arguments).
 
     ## Episode end
     That of ``DrillString-v0`` (3000 steps = 30 s at the default 0.01 s; fewer stick-slip periods on
@@ -104,101 +243,70 @@ class DrillStringWellsEnv(DrillStringEnv):
 
     * ``well_ranges``: a dict overriding the generator's ranges (:data:`drill_env.wells.DEFAULT_RANGES`,
       e.g. ``{"depth_m": [1000, 2000]}``);
-    * ``physics_cache`` (default 4): how many wells' physics are kept.
+    * ``physics_cache`` (default 4): how many wells' physics are kept (at least the pool);
+    * ``well_pool`` (default None): a number of wells ``K`` (1–4096), drawn once at construction from
+      ``np.random.default_rng(well_pool_seed)`` (:func:`draw_pool`), or a list of
+      :class:`drill_env.wells.Well`. Each reset then picks one of the pool's wells with ``np_random``
+      instead of drawing a new one (``info["well"]["source"] = "pool"``, ``"pool_index"``): a fixed
+      training set of wells, built once (about 0.3 s a well), whose warm-ups are simulated once and
+      restored after (:attr:`drill_env.envs.core.Physics.warm_cache`), so that a reset costs about a
+      millisecond instead of 0.3–2 s. Training on a pool and evaluating with ``well_pool=None``
+      (fresh wells) keeps the evaluation wells out of training. Not with ``config=``;
+    * ``well_pool_seed`` (default 0): the seed of a pool drawn by number;
+    * ``start_phases`` (default 8, 1–64): with a pool, an episode starts ``j/start_phases`` of the
+      well's first torsional period after the end of its warm-up (``j`` from ``np_random``), so the
+      episodes on one well start at different points of its stick-slip cycle.
 
-    The native batched env (``vector_entry_point``) is not available for this id: its sub-envs would
-    each simulate their own well. ``gym.make_vec`` builds a synchronous vector env of single envs,
-    and ``train.py`` needs ``vec_env: dummy``.
+    The native batched env (``gym.make_vec(..., vectorization_mode="vector_entry_point")``,
+    :class:`drill_env.vector_env.DrillStringWellsVectorEnv`, and :func:`drill_env.sb3.make_sb3_vec_env`)
+    steps sub-envs on different wells in one numba call; sub-env ``i`` reproduces a single env seeded
+    ``seed + i`` bit for bit.
 
     ## Version history
-    * v0 (drill-env 0.2): initial version.
+    * v0 (drill-env 0.2): initial version; then options ``well_pool``, ``well_pool_seed`` and
+      ``start_phases`` and the native batched env (without a pool every trajectory is unchanged, bit
+      for bit).
     """
 
     __doc__ = spec.fill_docstring(__doc__)
 
     def __init__(self, render_mode: str | None = None, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
+                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8,
                  **kwargs: Any) -> None:
-        if not (isinstance(physics_cache, int) and not isinstance(physics_cache, bool) and physics_cache >= 1):
-            raise ConfigError(f"physics_cache = {physics_cache!r} must be a positive integer (valid: 1, 2, …)")
-        if well_ranges is not None and not isinstance(well_ranges, Mapping):
-            raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
-        self.well_ranges = dict(well_ranges or {})
-        self._ranges = W._check_ranges({k: tuple(v) if isinstance(v, list) else v for k, v in self.well_ranges.items()})
-        self.physics_cache = physics_cache
-        self._cache: OrderedDict[str, Physics] = OrderedDict()
-        self.well: W.Well | None = None
-        self._pinned: DrillConfig | None = None
+        self._source_args = dict(well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
+                                 well_pool_seed=well_pool_seed, start_phases=start_phases)
         super().__init__(render_mode=render_mode, **kwargs)
 
     # ------------------------------------------------------------------ physics per well
     @property
+    def well_ranges(self) -> dict[str, Any]:
+        return self.source.well_ranges
+
+    @property
     def pinned_config(self) -> DrillConfig | None:
-        """The well pinned by ``config=`` (None: a drawn well every episode)."""
-        return self._pinned
+        """The well pinned by ``config=`` (None: a drawn or pooled well every episode)."""
+        return self.source.pinned
+
+    @property
+    def well_pool(self) -> list[W.Well] | None:
+        """The pool of wells (``well_pool``), None without one."""
+        return self.source.pool
 
     def _initial_physics(self) -> Physics:
-        c = self.config.config
-        self._pinned = None if c is None else as_well_config(c, "config")
-        # until the first reset: the pinned well, else the paper string (its physics answers the
-        # questions asked before a reset, e.g. a controller's first tuning)
-        return self.physics_for(self._pinned)
+        self.source = WellSource(self.config, **self._source_args)
+        del self._source_args
+        self.well_description: dict[str, Any] | None = None
+        return self.source.initial_physics()
 
     def physics_for(self, cfg: DrillConfig | None) -> Physics:
-        """The physics of configuration ``cfg`` (None: the paper string) with this env's options,
-        from the LRU cache of the last ``physics_cache`` wells."""
-        key = "" if cfg is None else json.dumps(cfg.to_dict(), sort_keys=True, default=str)
-        ph = self._cache.get(key)
-        if ph is None:
-            ecfg = self.config.model_copy(update={"config": cfg})
-            ph = Physics(ecfg, scenario_ranges=False)
-            self._cache[key] = ph
-            while len(self._cache) > self.physics_cache:
-                self._cache.popitem(last=False)
-        else:
-            self._cache.move_to_end(key)
-        return ph
-
-    def _operating_point(self, cfg: DrillConfig) -> W.Well:
-        """The generator's operating point on a given well (a :class:`Well` whose ``config`` is ``cfg``)."""
-        rng = self.np_random
-        r = self._ranges
-        for _ in range(OPERATING_POINT_SEARCHES):
-            high = bool(rng.random() < r["high_weight_share"])
-            w = W.find_operating_point(cfg, rng, high_weight=high, **self.well_ranges)
-            if w is not None:
-                return W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, {**w.description, "operating_point": "searched"})
-        rpm, wob = cfg.operation.rpm, cfg.operation.wob_kn
-        f1 = self.physics_for(cfg).well_context["well_f1"]
-        pert = FALLBACK_KAPPA * rpm_to_rad(rpm) / (2.0 * math.pi * f1)
-        return W.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
-
-    def _choose_well(self, pin: Any) -> tuple[W.Well, str]:
-        if pin is not None:
-            if isinstance(pin, W.Well):
-                return pin, "option"
-            return self._operating_point(as_well_config(pin, "reset option well")), "option"
-        pinned = self.pinned_config
-        if pinned is not None:
-            return self._operating_point(pinned), "pinned"
-        return W.draw_well(self.np_random, **self.well_ranges), "drawn"
+        """:meth:`WellSource.physics_for` of this env."""
+        return self.source.physics_for(cfg)
 
     # ------------------------------------------------------------------ reset
     def _reset_physics(self, options: dict[str, Any] | None) -> dict[str, Any]:
-        if options is not None and not isinstance(options, Mapping):
-            raise TypeError(f"reset options must be a mapping, got {type(options).__name__}")
-        opts = dict(options or {})
-        well, source = self._choose_well(opts.pop("well", None))
-        ph = self.physics_for(well.config)
+        ph, scenario, phases, desc = self.source.choose(options, self.np_random)
         if ph is not self.physics:
             self._use_physics(ph)
-        self.well = well
-        rock = well.config.rock
-        scenario: dict[str, Any] = {"rpm": well.rpm, "wob_kn": well.wob_kn, "epsilon_mpa": rock.epsilon / 1e6, "mu": rock.mu,
-                                    "perturbation": well.perturbation}
-        scenario.update(opts)
-        # every scenario quantity is the well's: a warm-up that lifts off cannot be redrawn, so it drills on
-        # through the lift-offs (as episodes do; terminate_on_bounce still stops it)
-        info = ph.reset_system(self.system, self._es, self._obs, self._dbuf, self.np_random, scenario, lift_ok=True)
-        info["well"] = {**ph.description(), **well.description, "regime": well.regime, "rpm": float(well.rpm),
-                        "wob_kn": float(well.wob_kn), "perturbation": float(well.perturbation), "source": source}
+        info = self.source.reset(ph, self.system, self._es, self._obs, self._dbuf, self.np_random, scenario, phases, desc)
+        self.well_description = info["well"]
         return info
