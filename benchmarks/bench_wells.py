@@ -28,7 +28,8 @@ def main() -> None:
     s = well_statistics(n, seed=seed)
     print(f"{n} wells in {s['seconds']:.1f} s: {s['draws_per_s']:.2f} draws/s ({1e3 / s['draws_per_s']:.0f} ms per well)")
     print(f"redrawn wells: {s['redraws']} ({100 * s['redraw_share']:.1f} % of the wells drawn)")
-    print(f"operating points tried per well: {s['operating_points_per_well']:.2f}")
+    print(f"operating points tried per well: {s['operating_points_per_well']:.2f} "
+          f"({100 * s['runaway_share']:.1f} % of them rejected as runaways, {100 * s['stall_share']:.1f} % as stalls)")
     print("regimes: " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in s["regime_shares"].items())
           + f" (high-weight draws {100 * s['high_weight_share']:.1f} %)")
     lengths = np.array([w.length_m for w in s["wells"]])

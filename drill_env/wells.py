@@ -48,6 +48,9 @@ __all__ = [
     "DEFAULT_RANGES",
     "ELEMENT_LENGTH",
     "WARMUP_HORIZON",
+    "RUNAWAY_ROP_RATIO",
+    "RUNAWAY_SPEED_RATIO",
+    "STALL_PERIODS",
     "Well",
     "WarmupResult",
     "draw_well",
@@ -160,6 +163,13 @@ COLLARS_FOR_PIPE: dict[str, tuple[str, ...]] = {
 ELEMENT_LENGTH = 20.0  # [m], the generator's target element length (the paper mesh: 20.8 m and 20 m)
 WARMUP_HORIZON = 150.0  # [s], the env's default warmup_max: the first stick must come within it
 REGIMES = ("first_mode", "higher_mode", "bouncing")
+#: a warm-up is a runaway (rejected by the generator) above these: mean ROP / steady ROP, and
+#: |bit speed| / rig speed (first-mode stick-slip: 1.0-1.2 and 2-3; bouncing without runaway: 0.3-1.7 and up to 6.5)
+RUNAWAY_ROP_RATIO = 2.0
+RUNAWAY_SPEED_RATIO = 8.0
+#: a warm-up stalls (rejected) when one stick lasts longer than this many first-mode periods 1/f_1
+#: (stick-slip sticks last under one period; a stalled bit winds the string up to the drive's limit)
+STALL_PERIODS = 2.0
 
 # The generator's ranges (uniform unless said otherwise); draw_well(rng, **ranges) overrides any.
 DEFAULT_RANGES: dict[str, Any] = {
@@ -294,6 +304,16 @@ class WarmupResult:
     off_bottom_fraction: float  # fraction of the settle window off bottom
     dominant_hz: float  # dominant frequency of the bit speed over the settle window [Hz]
     simulated_s: float  # simulated time [s]
+    rop_ratio: float = 1.0  # mean ROP over the settle window / steady ROP at the set-points
+    peak_speed_ratio: float = 1.0  # largest |bit speed| over the settle window / rig speed set-point
+    longest_stick_s: float = 0.0  # longest torsional stick in the settle window [s] (0.05 s samples)
+
+    @property
+    def runaway(self) -> bool:
+        """The bit sinks while it turns backwards and the string winds up (the regime of docs/WELLS.md,
+        "Runaway"): the mean ROP over the settle window above :data:`RUNAWAY_ROP_RATIO` × the steady ROP,
+        or a bit speed above :data:`RUNAWAY_SPEED_RATIO` × the set-point."""
+        return self.rop_ratio > RUNAWAY_ROP_RATIO or self.peak_speed_ratio > RUNAWAY_SPEED_RATIO
 
     @property
     def sticks(self) -> bool:
@@ -334,11 +354,19 @@ def warmup_check(cfg: DrillConfig, rpm: float, wob_kn: float, perturbation: floa
     n = int(round(settle / s.dt)) // every * every
     out = np.zeros((n // every, ig.N_CHANNELS))
     s.advance(n, omega, st.hook_load, out=out, out_every=every)
-    steps = max(s.acc[ig.A_STEPS], 1.0)
+    a = s.acc
+    steps = max(a[ig.A_STEPS], 1.0)
     w = out[:, ig.C["bit_omega"]]
     f_dom = dominant_frequency(out[:, ig.C["t"]], w) if w.size > 2 else math.nan
-    return WarmupResult(float(t_stick), lifted, float(s.acc[ig.A_STUCK] / steps), float(s.acc[ig.A_OFF_BOTTOM] / steps),
-                        f_dom, s.time)
+    rop = (a[ig.A_DEPTH1] - a[ig.A_DEPTH0]) / (steps * s.dt)
+    stuck = out[:, ig.C["stuck"]] > 0.5
+    longest = run = 0
+    for x in stuck:
+        run = run + 1 if x else 0
+        longest = max(longest, run)
+    peak = max(abs(a[ig.A_OMEGA_MIN]), abs(a[ig.A_OMEGA_MAX])) / omega
+    return WarmupResult(float(t_stick), lifted, float(a[ig.A_STUCK] / steps), float(a[ig.A_OFF_BOTTOM] / steps),
+                        f_dom, s.time, float(rop / st.rop), float(peak), longest * every * s.dt)
 
 
 def classify(result: WarmupResult, f1: float, f2: float, off_bottom_threshold: float = 0.01) -> str:
@@ -456,7 +484,9 @@ def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **
     at high weight (``high_wob_factor`` × W_fs, where higher torsional modes take over or the bit
     bounces), the others at ``wob_factor`` × W_fs; the rig speed from ``rpm``. An operating point is
     kept if :func:`warmup_check` (top drive, stiff PI, a perturbation ``κ Ω_0/ω_1`` with κ from
-    ``perturbation``) sticks within ``horizon_s`` and sticks again in the settle window; a
+    ``perturbation``) sticks within ``horizon_s`` and sticks again in the settle window and is not
+    a runaway (:attr:`WarmupResult.runaway`: the bit sinking while it turns backwards) nor a stall
+    (one stick longer than :data:`STALL_PERIODS` first-mode periods); a
     first-mode draw must not lift off before it sticks (the env's warm-up redraws those). A well
     with no such point is redrawn.
     """
@@ -497,6 +527,12 @@ def _operating_point(rng: np.random.Generator, cfg: DrillConfig, desc: dict[str,
         res = warmup_check(cfg, rpm, wob / 1e3, pert, horizon=r["horizon_s"], stop_on_lift=not high, f1_hz=f1)
         if not res.sticks:
             continue
+        if res.runaway:
+            stats["runaways"] = stats.get("runaways", 0) + 1
+            continue
+        if res.longest_stick_s * f1 > STALL_PERIODS:
+            stats["stalls"] = stats.get("stalls", 0) + 1
+            continue
         regime = classify(res, f1, f2)
         cfg = cfg.replace(operation={"rpm": rpm, "wob_kn": wob / 1e3})
         summ = well_summary(cfg)
@@ -512,7 +548,9 @@ def _operating_point(rng: np.random.Generator, cfg: DrillConfig, desc: dict[str,
                 "first_stick_s": res.first_stick_s,
                 "dominant_hz": res.dominant_hz,
                 "off_bottom_fraction": res.off_bottom_fraction,
-                "stuck_fraction": res.settle_stuck_fraction}
+                "stuck_fraction": res.settle_stuck_fraction,
+                "rop_ratio": res.rop_ratio,
+                "peak_speed_ratio": res.peak_speed_ratio}
         return Well(cfg, rpm, wob / 1e3, pert, regime, desc)
     return None
 
@@ -536,6 +574,8 @@ def well_statistics(n: int, seed: int = 0, **ranges: Any) -> dict[str, Any]:
         "redraws": redraws,
         "redraw_share": redraws / (n + redraws) if n + redraws else 0.0,
         "operating_points_per_well": stats.get("operating_points", 0) / max(n, 1),
+        "runaway_share": stats.get("runaways", 0) / max(stats.get("operating_points", 0), 1),
+        "stall_share": stats.get("stalls", 0) / max(stats.get("operating_points", 0), 1),
         "regime_shares": {k: v / max(n, 1) for k, v in counts.items()},
         "high_weight_share": sum(bool(w.description["high_weight"]) for w in wells) / max(n, 1),
     }

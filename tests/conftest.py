@@ -3,6 +3,7 @@ import tempfile
 
 # numba's on-disk cache must be writable (a read-only site-packages would make cache=True fail)
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(tempfile.gettempdir(), "drill_env_numba_cache"))
+os.environ.setdefault("DRILL_ENV_POOL_CACHE", os.path.join(tempfile.gettempdir(), "drill_env_pool_cache"))
 
 import pytest
 

@@ -15,8 +15,8 @@ from drill_env.config import AUTO_DT_INTERVAL, ConfigError, auto_time_step, load
 from drill_env.fem import build_model, critical_time_step, steady_state
 from drill_env.system import DrillSystem
 from drill_env.units import rpm_to_rad
-from drill_env.wells import (BITS_FOR_COLLAR, COLLARS, COLLARS_FOR_PIPE, PIPES, REGIMES, draw_well, torsional_frequencies,
-                             warmup_check, well_statistics)
+from drill_env.wells import (BITS_FOR_COLLAR, COLLARS, COLLARS_FOR_PIPE, PIPES, REGIMES, RUNAWAY_ROP_RATIO, RUNAWAY_SPEED_RATIO,
+                             STALL_PERIODS, draw_well, torsional_frequencies, warmup_check, well_statistics)
 
 ROOT = Path(__file__).resolve().parents[1]
 WELLS = sorted((ROOT / "configs" / "wells").glob("*.yaml"))
@@ -152,9 +152,12 @@ def _check_well(w, simulate_stick: bool) -> None:
     st = steady_state(build_model(cfg), w.wob_kn * 1e3, rpm_to_rad(w.rpm))
     assert st.depth_of_cut > 0 and st.tob > 0 and st.hook_load > 0
     assert d["first_stick_s"] is not None and d["first_stick_s"] <= 150.0 + 1e-9 and d["stuck_fraction"] > 0
+    # neither a runaway (the bit sinking while it turns backwards) nor a stall
+    assert d["rop_ratio"] <= RUNAWAY_ROP_RATIO and d["peak_speed_ratio"] <= RUNAWAY_SPEED_RATIO
     if simulate_stick:  # an independent re-run of the warm-up at the well's operating point
         res = warmup_check(cfg, w.rpm, w.wob_kn, w.perturbation, stop_on_lift=not d["high_weight"])
-        assert res.sticks and res.first_stick_s == d["first_stick_s"]
+        assert res.sticks and res.first_stick_s == d["first_stick_s"] and not res.runaway
+        assert res.longest_stick_s * d["f1_hz"] <= STALL_PERIODS
 
 
 @pytest.mark.slow
@@ -198,6 +201,19 @@ def test_generator_ranges_override_and_errors():
         draw_well(np.random.default_rng(0), depth=(1.0, 2.0))
     with pytest.raises(ConfigError, match="pipe"):
         draw_well(np.random.default_rng(0), pipes=("7 inch",))
+
+
+def test_runaway_operating_point_is_detected():
+    # the paper string at 20 kN / 60 rev/min under the backward law of the model (the bit sinks while
+    # it turns backwards, the string winds up): the warm-up sticks, but it is no operating point
+    cfg = load_config(ROOT / "configs" / "paper.yaml", top={"mode": "top_drive"})
+    res = warmup_check(cfg, 60.0, 20.0, 0.75, stop_on_lift=False)
+    assert res.sticks and res.runaway
+    assert res.rop_ratio > RUNAWAY_ROP_RATIO or res.peak_speed_ratio > RUNAWAY_SPEED_RATIO
+    # the paper case itself is none: ROP and peak speed of first-mode stick-slip
+    ok = warmup_check(cfg, 60.0, 15.0, 0.75)
+    assert not ok.runaway and 0.8 < ok.rop_ratio < 1.3 and 1.5 < ok.peak_speed_ratio < 3.5
+    assert 0 < ok.longest_stick_s * torsional_frequencies(cfg, 1)[0] < 1.0
 
 
 def test_warmup_check_replicates_env_criterion():

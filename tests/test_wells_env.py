@@ -185,7 +185,8 @@ def test_pool_warm_starts_are_cached_and_exact(small_pool):
 
 @pytest.mark.parametrize("kw, msg", [
     ({"well_pool": 0}, r"well_pool = 0 must be a number of wells \(1 <= well_pool <= 4096\)"),
-    ({"well_pool": "ten"}, "well_pool = 'ten' must be a number of wells"),
+    ({"well_pool": 2.5}, "well_pool = 2.5 must be a number of wells"),
+    ({"well_pool": "no_such_pool.json"}, "well_pool = 'no_such_pool.json': cannot read a well pool from it"),
     ({"well_pool": [1, 2]}, "a non-empty list of drill_env.wells.Well"),
     ({"well_pool": 2, "config": W1}, "config= and well_pool cannot both be given"),
     ({"start_phases": 0}, r"start_phases = 0 must be an integer \(valid: 1 <= start_phases <= 64\)"),
@@ -253,3 +254,41 @@ def test_cli_model_on_the_wells_env(tmp_path, capsys):
     (res,) = json.loads(out.read_text()).values()
     assert res["env_id"] == WELLS and res["env_kwargs"]["drive"] == "z_torque" and res["env_kwargs"]["control_dt"] == 0.1
     assert res["duration_s"] == pytest.approx(5.0)
+
+
+def test_pool_file_and_cache_give_the_same_wells(tmp_path, monkeypatch, small_pool):
+    from drill_env.envs.wells_env import draw_pool, load_pool, pool_cache_dir, save_pool
+    from drill_env.make_pool import main
+
+    monkeypatch.setenv("DRILL_ENV_POOL_CACHE", str(tmp_path / "cache"))
+    assert pool_cache_dir() == tmp_path / "cache"
+    f = tmp_path / "p.json"
+    save_pool(f, small_pool)
+    back = load_pool(f)
+    assert [(w.config, w.rpm, w.wob_kn, w.perturbation, w.regime, w.description) for w in back] == \
+        [(w.config, w.rpm, w.wob_kn, w.perturbation, w.regime, w.description) for w in small_pool]
+    # the CLI draws the pool of (N, seed, ranges) into the cache, which well_pool=N then loads
+    out = tmp_path / "cli.json"
+    assert main(["2", "--seed", "4", "--ranges", '{"depth_m": [1000, 1500]}', "--out", str(out), "--no-progress"]) == 0
+    assert len(list((tmp_path / "cache").glob("pool-*.json"))) == 1
+    cached = draw_pool(2, 4, depth_m=(1000.0, 1500.0))
+    fresh = draw_pool(2, 4, cache=False, depth_m=(1000.0, 1500.0))
+    assert [w.config for w in cached] == [w.config for w in fresh] == [w.config for w in load_pool(out)]
+    env = gym.make(WELLS, well_pool=str(out), max_episode_steps=5)
+    assert env.unwrapped.well_pool[0].config == fresh[0].config
+    (tmp_path / "bad.json").write_text("{}")
+    with pytest.raises(drill_env.ConfigError, match="not a drill-env well pool"):
+        load_pool(tmp_path / "bad.json")
+
+
+@pytest.mark.parametrize("argv, msg", [(["0", "--out", "x.json"], "N = 0: must be 1 <= N <= 4096"),
+                                       (["2", "--out", "x.yaml"], "must end in .json"),
+                                       (["2", "--out", "x.json", "--ranges", "[1]"], "--ranges must be a JSON object"),
+                                       (["2", "--out", "x.json", "--ranges", '{"depth": [1, 2]}'], "unknown well-generator range")])
+def test_make_pool_refuses_bad_input(argv, msg, capsys, tmp_path, monkeypatch):
+    from drill_env.make_pool import main
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2 and msg in capsys.readouterr().err

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -19,7 +21,7 @@ from .config import EnvConfig
 from .core import Physics
 from .drill_string import DrillStringEnv
 
-__all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool"]
+__all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool", "save_pool", "load_pool"]
 
 #: operating-point searches on a pinned well before it falls back to the configuration's ``operation``
 OPERATING_POINT_SEARCHES = 8
@@ -29,6 +31,8 @@ FALLBACK_KAPPA = 0.45
 WELLS_OPTIONS = ("well_ranges", "physics_cache", "well_pool", "well_pool_seed", "start_phases")
 #: largest well pool drawn by number (each well takes about 0.3 s to draw)
 MAX_POOL = 4096
+#: the sources (besides the kernels) a drawn well depends on: the key of the pool cache
+POOL_SOURCES = ("wells.py", "config.py", "fem.py", "system.py", "constants.py", "bit_rock.py", "integrator.py")
 
 
 def as_well_config(value: Any, what: str) -> DrillConfig:
@@ -46,13 +50,80 @@ def as_well_config(value: Any, what: str) -> DrillConfig:
 
 
 
-def draw_pool(n: int, seed: int = 0, progress: bool = False, **ranges: Any) -> list[W.Well]:
+def pool_cache_dir() -> Path:
+    """Where drawn pools are kept: ``$DRILL_ENV_POOL_CACHE``, else ``$XDG_CACHE_HOME/drill_env/pools``
+    (``~/.cache/drill_env/pools``)."""
+    env = os.environ.get("DRILL_ENV_POOL_CACHE")
+    if env:
+        return Path(env)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "drill_env" / "pools"
+
+
+def _pool_key(n: int, seed: int, ranges: Mapping[str, Any]) -> str:
+    """Hash of what a pool depends on: its size, seed and ranges, and every physics source (an edit
+    of the generator or the physics draws the pool afresh)."""
+    h = hashlib.sha256(json.dumps([n, seed, sorted((k, list(v) if isinstance(v, tuple) else v) for k, v in ranges.items())],
+                                  default=str).encode())
+    from .._numba_cache import KERNEL_SOURCES
+
+    here = Path(__file__).resolve().parent.parent
+    for name in sorted(set(KERNEL_SOURCES + POOL_SOURCES)):
+        h.update(name.encode())
+        h.update((here / name).read_bytes())
+    return h.hexdigest()[:20]
+
+
+def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True, **ranges: Any) -> list[W.Well]:
     """``n`` wells of the generator drawn from ``np.random.default_rng(seed)`` (a well pool): the
-    same ``(n, seed, ranges)`` give the same wells, whatever env uses them."""
+    same ``(n, seed, ranges)`` give the same wells, whatever env uses them. With ``cache`` a drawn
+    pool is saved in :func:`pool_cache_dir` (keyed on ``n``, ``seed``, the ranges and the physics
+    sources) and loaded from there the next time, by any process: the same wells bit for bit,
+    without the 0.3 s a well."""
     from tqdm import tqdm
 
+    path = pool_cache_dir() / f"pool-{_pool_key(n, seed, ranges)}.json" if cache else None
+    if path is not None and path.is_file():
+        try:
+            return load_pool(path)
+        except ConfigError:
+            pass  # a damaged cache file: draw again
     rng = np.random.default_rng(seed)
-    return [W.draw_well(rng, **ranges) for _ in tqdm(range(n), desc="well pool", unit="well", disable=not progress, leave=False)]
+    wells = [W.draw_well(rng, **ranges) for _ in tqdm(range(n), desc="well pool", unit="well", disable=not progress, leave=False)]
+    if path is not None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            save_pool(tmp, wells)
+            os.replace(tmp, path)
+        except OSError:
+            pass  # no writable cache: the pool is simply not kept
+    return wells
+
+
+def save_pool(path: str | Path, wells: Sequence[W.Well]) -> None:
+    """Write a well pool as JSON (each well's configuration, operating point, regime and
+    description): ``well_pool=PATH`` loads it again, the same wells bit for bit."""
+    doc = {"format": "drill-env well pool", "version": 1,
+           "wells": [{"config": w.config.to_dict(), "rpm": w.rpm, "wob_kn": w.wob_kn, "perturbation": w.perturbation,
+                      "regime": w.regime, "description": w.description} for w in wells]}
+    Path(path).write_text(json.dumps(doc, default=float) + "\n")
+
+
+def load_pool(path: str | Path) -> list[W.Well]:
+    """The wells of a pool written by :func:`save_pool` (``ConfigError`` naming the file if it is not one)."""
+    from ..config import make_config
+
+    try:
+        doc = json.loads(Path(path).read_text())
+        if doc.get("format") != "drill-env well pool":
+            raise ValueError("not a drill-env well pool")
+        wells = [W.Well(make_config(w["config"]), float(w["rpm"]), float(w["wob_kn"]), float(w["perturbation"]), str(w["regime"]),
+                        dict(w.get("description") or {})) for w in doc["wells"]]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ConfigError(f"well_pool = {str(path)!r}: cannot read a well pool from it ({exc})") from None
+    if not wells:
+        raise ConfigError(f"well_pool = {str(path)!r}: the pool holds no well")
+    return wells
 
 
 def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
@@ -90,10 +161,13 @@ class WellSource:
             if number and 1 <= well_pool <= MAX_POOL:
                 n = int(well_pool)
                 self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
+            elif isinstance(well_pool, (str, Path)):
+                self.pool = load_pool(well_pool)
             elif not number and isinstance(well_pool, Sequence) and well_pool and all(isinstance(w, W.Well) for w in well_pool):
                 self.pool = list(well_pool)
             else:
                 raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
+                                  f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
                                   f"a non-empty list of drill_env.wells.Well, or None")
         size = max(physics_cache, len(self.pool) if self.pool else 0)
         self.physics_cache = size
@@ -245,7 +319,8 @@ class DrillStringWellsEnv(DrillStringEnv):
       e.g. ``{"depth_m": [1000, 2000]}``);
     * ``physics_cache`` (default 4): how many wells' physics are kept (at least the pool);
     * ``well_pool`` (default None): a number of wells ``K`` (1–4096), drawn once at construction from
-      ``np.random.default_rng(well_pool_seed)`` (:func:`draw_pool`), or a list of
+      ``np.random.default_rng(well_pool_seed)`` (:func:`draw_pool`), a pool file written by
+      :func:`save_pool` (``python -m drill_env.make_pool N --seed S --out FILE``), or a list of
       :class:`drill_env.wells.Well`. Each reset then picks one of the pool's wells with ``np_random``
       instead of drawing a new one (``info["well"]["source"] = "pool"``, ``"pool_index"``): a fixed
       training set of wells, built once (about 0.3 s a well), whose warm-ups are simulated once and
