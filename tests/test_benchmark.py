@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from agents import benchmark as B
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_standard_suite_has_documented_groups_with_disjoint_seeds():
@@ -84,6 +88,25 @@ def test_cli_small_suite(tmp_path, capsys):
         assert pols["constant"]["seed"] == doc["suite"]["groups"][g]["base_seed"]
     assert [r["policy"] for r in doc["leaderboard"]] and {r["policy"] for r in doc["leaderboard"]} == {"constant", "soft_torque"}
     assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cli_small_suite_with_a_model(tmp_path, capsys):
+    # a shipped model through the CLI on a paper group and a generated-wells group, paired with a controller
+    pytest.importorskip("stable_baselines3")
+    model = ROOT / "models" / "ppo_ztorque" / "best_model.zip"
+    out = tmp_path / "m.json"
+    rc = B.main(["--groups", "paper,short", "--controllers", "z_torque", "--model", str(model), "--algo", "ppo",
+                 "--episodes", "1", "--json", str(out), "--no-progress"])
+    assert rc == 0
+    doc = json.loads(out.read_text())
+    names = {r["policy"] for r in doc["leaderboard"]}
+    assert len(names) == 2 and "z_torque" in names
+    (agent,) = names - {"z_torque"}
+    for g in ("paper", "short"):
+        pol = doc["groups"][g]
+        assert set(pol) == {"z_torque", agent} and pol[agent]["episodes"] == 1
+        assert np.isfinite(pol[agent]["return_scaled"]) and pol[agent]["seed"] == pol["z_torque"]["seed"] == B.STANDARD[g].seed
+    assert agent in capsys.readouterr().out
 
 
 def test_cli_groups_option_and_mistuned(tmp_path):
