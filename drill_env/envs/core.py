@@ -320,19 +320,32 @@ class Physics:
     def _cached_warmup(self, s: DrillSystem, draw: dict[str, float], lift_ok: bool, phase: int, phases: int) -> tuple[Any, str]:
         """The warm-up of a wholly pinned scenario (:meth:`_warm_attempt`, a single attempt) continued
         ``phase/phases`` of the first torsional period at the nominal set-points; restored from
-        :attr:`warm_cache` when it was simulated before. Returns the steady state and the status."""
-        key = (tuple(draw[k] for k in SCENARIO_KEYS), bool(lift_ok), phase, phases)
+        :attr:`warm_cache` when it was simulated before (a later phase starts from the cached end of
+        the warm-up itself, so each phase costs at most one period). Returns the steady state and the status."""
+        base = (tuple(draw[k] for k in SCENARIO_KEYS), bool(lift_ok))
+        key = base + (phase, phases)
         hit = self.warm_cache.get(key)
-        if hit is None:
+        if hit is not None:
+            self.warm_cache.move_to_end(key)
+            return self._restore(s, draw, hit)
+        start = self.warm_cache.get(base + (0, 1))
+        if start is not None:
+            st, status = self._restore(s, draw, start)
+        else:
             st, status = self._warm_attempt(s, draw, lift_ok, last=True)
-            extra = int(round(phase / phases / (self.well_context["well_f1"] * s.dt))) if phases > 1 else 0
-            if extra > 0 and status == "stick-slip" and not s.stopped:
-                s.advance(extra, draw["rpm"] * RPM, st.hook_load)
-            self.warm_cache[key] = (s.state.copy(), s.surface.copy(), s.p.copy(), s.law_arr.copy(), st, status)
-            while len(self.warm_cache) > WARM_CACHE_SIZE:
-                self.warm_cache.popitem(last=False)
-            return st, status
-        self.warm_cache.move_to_end(key)
+            self._keep(base + (0, 1), s, st, status)
+        extra = int(round(phase / phases / (self.well_context["well_f1"] * s.dt))) if phases > 1 else 0
+        if extra > 0 and status == "stick-slip" and not s.stopped:
+            s.advance(extra, draw["rpm"] * RPM, st.hook_load)
+            self._keep(key, s, st, status)
+        return st, status
+
+    def _keep(self, key: tuple, s: DrillSystem, st: Any, status: str) -> None:
+        self.warm_cache[key] = (s.state.copy(), s.surface.copy(), s.p.copy(), s.law_arr.copy(), st, status)
+        while len(self.warm_cache) > WARM_CACHE_SIZE:
+            self.warm_cache.popitem(last=False)
+
+    def _restore(self, s: DrillSystem, draw: dict[str, float], hit: tuple) -> tuple[Any, str]:
         state, surface, p, law, st, status = hit
         s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])  # the configuration's rock (cfg, law, constants)
         if s._law_view is not None:
