@@ -56,7 +56,7 @@ import numpy as np
 
 from .evaluate import DEFAULT_SETTLE, SCENARIO_KEYS, Entry, Evaluation, _jsonable, controller_entry, evaluate, model_entry
 
-__all__ = ["Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -148,13 +148,78 @@ def controller_names(spec: str, groups: Sequence[Group]) -> list[str]:
     return names
 
 
-def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos: Sequence[str | None]) -> list[Entry]:
+class FixedAction:
+    """A policy that always returns the same action: with the env's absolute actions, a fixed shift of
+    the set-points within the band (``(0, 0)``: the nominal set-points on the env's drive)."""
+
+    def __init__(self, action: Sequence[float], name: str = "fixed") -> None:
+        self.action = np.asarray(action, dtype=np.float32).reshape(2)
+        self.name = name
+
+    def reset(self) -> None:
+        pass
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        return self.action.copy(), state
+
+
+class _Recorder:
+    """A policy whose actions are kept (:attr:`actions`), for the fixed-shift rule of a model."""
+
+    def __init__(self, policy: Any) -> None:
+        self.policy = policy
+        self.actions: list[np.ndarray] = []
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.policy, name)
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        a, st = self.policy.predict(observation, state=state, episode_start=episode_start, deterministic=deterministic)
+        self.actions.append(np.asarray(a, dtype=np.float64).reshape(2))
+        return a, st
+
+
+#: the simple rules a trained model is checked against (``--rules``): its own drive at the nominal
+#: set-points, its drive with its mean action as a fixed set-point shift, and the best classical
+#: controller (z_torque_backoff) with its weight-on-bit backed off to the band's edge
+RULE_SUFFIXES = (" [drive, zero action]", " [drive, its mean action]")
+EDGE_RULE = "z_torque_wob_edge"
+
+
+def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos: Sequence[str | None], rules: bool = False) -> list[Entry]:
     tune = _tune_kwargs(g)
     out = [controller_entry(c, g.env_id, g.env_kwargs, tune) for c in controllers]
+    if rules and models:
+        from drill_env.envs.config import EnvConfig
+
+        band = float(g.env_kwargs.get("wob_band_kn", EnvConfig.model_fields["wob_band_kn"].default))
+        out.append(dataclasses.replace(controller_entry("z_torque", g.env_id, g.env_kwargs, tune, wob_offset_kn=-band), name=EDGE_RULE))
     for path, algo in zip(models, algos):
         e = model_entry(path, algo, g.env_id, g.env_kwargs)
+        if rules:
+            rec: dict[str, _Recorder] = {}
+            make = e.make
+
+            def recording(env, make=make, rec=rec):
+                rec["policy"] = _Recorder(make(env))
+                return rec["policy"]
+
+            e = dataclasses.replace(e, make=recording)
+            e.recorder = rec  # type: ignore[attr-defined]
         out.append(e)
     return out
+
+
+def _rule_entries(e: Entry) -> list[Entry]:
+    """The fixed-action rules of a model just evaluated (its recorded mean action)."""
+    rec = getattr(e, "recorder", {}).get("policy")
+    mean = np.mean(rec.actions, axis=0) if rec is not None and rec.actions else np.zeros(2)
+    zero, shift = (e.name + sfx for sfx in RULE_SUFFIXES)
+    return [Entry(zero, lambda env: FixedAction((0.0, 0.0), zero), e.env_id, dict(e.env_kwargs), "rule"),
+            Entry(shift, lambda env: FixedAction(mean, shift), e.env_id, dict(e.env_kwargs), "rule")]
 
 
 def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
@@ -175,25 +240,33 @@ def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
 
 def run_suite(groups: Sequence[Group], controllers: Sequence[str], models: Sequence[str] = (), algos: Sequence[str | None] = (),
               episodes: int = DEFAULT_EPISODES, seed_offset: int = 0, settle: float = DEFAULT_SETTLE,
-              progress: bool = True) -> dict[str, Evaluation]:
+              progress: bool = True, rules: bool = False) -> dict[str, Evaluation]:
     """:func:`agents.evaluate.evaluate` of every policy on every group (one policy at a time, merged
-    per group: the same seeds, so paired)."""
+    per group: the same seeds, so paired). ``rules``: each model is followed by the simple rules it
+    must beat before it is credited with learning (:data:`RULE_SUFFIXES`: its drive with zero
+    action, and with the model's mean action in that group as a fixed set-point shift), and the
+    classical entries gain :data:`EDGE_RULE` (Z-torque with the weight-on-bit at the band's lower edge)."""
     if episodes < 1 or seed_offset < 0 or seed_offset + episodes > SEED_BLOCK:
         raise ValueError(f"episodes = {episodes}, seed_offset = {seed_offset}: need episodes >= 1, seed_offset >= 0 and "
                          f"seed_offset + episodes <= {SEED_BLOCK} (the seed block of a group)")
     algos = list(algos) if algos else [None] * len(models)
     from tqdm import tqdm
 
-    n_pol = len(controllers) + len(models)
+    n_pol = len(controllers) + len(models) + (1 + 2 * len(models) if rules and models else 0)
     bar = tqdm(total=len(groups) * n_pol, desc="benchmark", unit="policy", file=sys.stderr, disable=not progress)
     out = {}
     try:
         for g in groups:
             evs = []
-            for e in _entries(g, controllers, models, algos):
-                bar.set_postfix_str(f"{g.name}: {e.name}")
-                evs.append(evaluate([e], episodes, g.seed + seed_offset, settle, progress=False))
-                bar.update(1)
+            for e in _entries(g, controllers, models, algos, rules):
+                todo = [e]
+                while todo:
+                    x = todo.pop(0)
+                    bar.set_postfix_str(f"{g.name}: {x.name}")
+                    evs.append(evaluate([x], episodes, g.seed + seed_offset, settle, progress=False))
+                    bar.update(1)
+                    if rules and x.kind == "model":
+                        todo += _rule_entries(x)
             out[g.name] = _merge(evs, settle)
     finally:
         bar.close()
@@ -321,6 +394,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controllers", default="all", help="comma-separated controller names, 'all', or '' for none")
     p.add_argument("--model", action="append", default=[], metavar="PATH.zip", help="a trained SB3 model (repeatable), run on every group's env")
     p.add_argument("--algo", action="append", default=[], metavar="ALGO", help="algorithm of --model: once, or once per model")
+    p.add_argument("--rules", action="store_true",
+                   help="check each --model against simple rules on the same episodes: its drive with zero action, its drive "
+                        "with the model's mean action as a fixed set-point shift, and Z-torque with the WOB at the band's edge")
     p.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help="episodes per policy and group")
     p.add_argument("--seed-offset", type=int, default=0, help=f"shift every group's seeds (0 <= offset, offset + episodes <= {SEED_BLOCK})")
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {groups: {group: {policy: {...}}}, leaderboard, suite}")
@@ -368,7 +444,8 @@ def main(argv: Iterable[str] | None = None) -> int:
         p.error("nothing to evaluate: give --controllers and/or --model")
     algos = a.algo if len(a.algo) == len(a.model) else [a.algo[0] if a.algo else None] * len(a.model)
     try:
-        evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress)
+        evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress,
+                        rules=a.rules)
     except (ValueError, TypeError, FileNotFoundError, RuntimeError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -91,22 +91,35 @@ def test_cli_small_suite(tmp_path, capsys):
 
 
 def test_cli_small_suite_with_a_model(tmp_path, capsys):
-    # a shipped model through the CLI on a paper group and a generated-wells group, paired with a controller
+    # a shipped model through the CLI on a paper group and a generated-wells group, paired with a
+    # controller and checked against the simple rules (--rules)
     pytest.importorskip("stable_baselines3")
     model = ROOT / "models" / "ppo_ztorque" / "best_model.zip"
     out = tmp_path / "m.json"
-    rc = B.main(["--groups", "paper,short", "--controllers", "z_torque", "--model", str(model), "--algo", "ppo",
+    rc = B.main(["--groups", "paper,short", "--controllers", "z_torque", "--model", str(model), "--algo", "ppo", "--rules",
                  "--episodes", "1", "--json", str(out), "--no-progress"])
     assert rc == 0
     doc = json.loads(out.read_text())
     names = {r["policy"] for r in doc["leaderboard"]}
-    assert len(names) == 2 and "z_torque" in names
-    (agent,) = names - {"z_torque"}
+    agent = next(n for n in names if n.startswith("ppo:") and "[" not in n)
+    assert names == {"z_torque", B.EDGE_RULE, agent, *(agent + sfx for sfx in B.RULE_SUFFIXES)}
     for g in ("paper", "short"):
         pol = doc["groups"][g]
-        assert set(pol) == {"z_torque", agent} and pol[agent]["episodes"] == 1
+        assert set(pol) == names and pol[agent]["episodes"] == 1
         assert np.isfinite(pol[agent]["return_scaled"]) and pol[agent]["seed"] == pol["z_torque"]["seed"] == B.STANDARD[g].seed
+        # the rules run on the model's own env options (its drive and control interval)
+        for sfx in B.RULE_SUFFIXES:
+            assert pol[agent + sfx]["env_kwargs"]["drive"] == "z_torque" and pol[agent + sfx]["env_kwargs"]["control_dt"] == 0.1
+        assert pol[B.EDGE_RULE]["gains"]["wob_offset_kn"] == -2.0
     assert agent in capsys.readouterr().out
+
+
+def test_fixed_action_policy():
+    p = B.FixedAction([0.25, -1.0], "shift")
+    a, st = p.predict(np.zeros(24), state="s")
+    assert a.dtype == np.float32 and a.tolist() == [0.25, -1.0] and st == "s"
+    a[0] = 9.0
+    assert p.predict(np.zeros(24))[0].tolist() == [0.25, -1.0]  # a copy every time
 
 
 def test_cli_groups_option_and_mistuned(tmp_path):
