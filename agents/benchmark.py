@@ -403,7 +403,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
     p.add_argument("--plot", default=None, metavar="OUT.png", help="heatmap of the ranks, policies x groups")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--from-json", nargs="+", default=None, metavar="IN.json",
+                   help="run nothing: combine the groups of earlier --json outputs (e.g. runs of disjoint --groups in "
+                        "parallel, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
     return p
+
+
+def _combine(paths: Sequence[str]) -> dict[str, Any]:
+    """The union of the groups of several ``--json`` outputs (same episodes and seed offset)."""
+    groups: dict[str, Any] = {}
+    settings: dict[str, Any] = {}
+    suite: dict[str, Any] | None = None
+    for path in paths:
+        try:
+            doc = json.loads(Path(path).read_text())
+            g, st = doc["groups"], doc["suite"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise ValueError(f"--from-json {path}: not an agents.benchmark --json output ({exc})") from None
+        if suite is not None and (st["episodes"], st["seed_offset"]) != (suite["episodes"], suite["seed_offset"]):
+            raise ValueError(f"--from-json {path}: {st['episodes']} episodes from seed offset {st['seed_offset']}, the others "
+                             f"{suite['episodes']} from {suite['seed_offset']}: not the same episodes")
+        dup = set(g) & set(groups)
+        if dup:
+            raise ValueError(f"--from-json {path}: group(s) {', '.join(sorted(dup))} given twice")
+        suite = suite or dict(st)
+        groups.update(g)
+        settings.update(st.get("groups", {}))
+    order = [n for n in GROUP_NAMES if n in groups] + [n for n in groups if n not in GROUP_NAMES]
+    assert suite is not None
+    return {"groups": {n: groups[n] for n in order}, "suite": {**suite, "groups": {n: settings[n] for n in order if n in settings}}}
 
 
 def main(argv: Iterable[str] | None = None) -> int:
@@ -413,6 +441,26 @@ def main(argv: Iterable[str] | None = None) -> int:
 
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
+    if a.from_json:
+        problem = (output_file_problem(a.json, "--json") if a.json else None) or (figure_problem(a.plot, "--plot") if a.plot else None)
+        if problem:
+            p.error(problem)
+        try:
+            doc = _combine(a.from_json)
+        except ValueError as exc:
+            p.error(str(exc))
+        board = leaderboard(doc["groups"])
+        gnames = list(doc["groups"])
+        print("## Leaderboard" if a.markdown else "== leaderboard")
+        print(f"rank per group by return (per 0.01 s), ties by stick-slip index; ordered by mean rank over {len(gnames)} groups, "
+              f"{doc['suite']['episodes']} paired episodes per policy and group")
+        print()
+        print(format_leaderboard(board, gnames, markdown=a.markdown))
+        if a.json:
+            Path(a.json).write_text(json.dumps(_jsonable({**doc, "leaderboard": board}), indent=2, allow_nan=False) + "\n")
+        if a.plot:
+            plot_leaderboard(board, gnames, a.plot)
+        return 0
     suite = SUITES[a.suite]
     if a.groups is not None:
         names = [g.strip() for g in a.groups.split(",") if g.strip()]

@@ -114,6 +114,23 @@ def test_cli_small_suite_with_a_model(tmp_path, capsys):
     assert agent in capsys.readouterr().out
 
 
+def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
+    a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
+    base = ["--controllers", "constant,soft_torque", "--episodes", "1", "--no-progress"]
+    assert B.main(["--suite", "tiny", "--json", str(a), *base]) == 0
+    assert B.main(["--groups", "mistuned_short", "--json", str(b), *base]) == 0
+    capsys.readouterr()
+    assert B.main(["--from-json", str(a), str(b), "--json", str(c), "--markdown", "--plot", str(tmp_path / "c.png")]) == 0
+    assert "| # | policy | mean rank | paper | latency | mistuned_short |" in capsys.readouterr().out
+    doc = json.loads(c.read_text())
+    assert list(doc["groups"]) == ["paper", "latency", "mistuned_short"] and len(doc["leaderboard"]) == 2
+    whole = B.leaderboard(doc["groups"])
+    assert [r["policy"] for r in doc["leaderboard"]] == [r["policy"] for r in whole]
+    with pytest.raises(SystemExit):
+        B.main(["--from-json", str(a), str(a)])  # a group twice
+    assert "given twice" in capsys.readouterr().err
+
+
 def test_fixed_action_policy():
     p = B.FixedAction([0.25, -1.0], "shift")
     a, st = p.predict(np.zeros(24), state="s")
