@@ -22,8 +22,11 @@ def test_models_are_shipped():
 def test_shipped_model_runs_an_episode(path):
     from agents.sb3_policy import load_policy
 
+    from drill_env.envs.wells_env import WELLS_OPTIONS
+
     pol = load_policy(str(path))
-    env = gym.make(pol.env_id, **pol.env_kwargs)
+    # a model trained on a well pool runs on a well drawn afresh (drawing its 256-well pool takes a minute)
+    env = gym.make(pol.env_id, **{k: v for k, v in pol.env_kwargs.items() if k not in WELLS_OPTIONS})
     obs, _ = env.reset(seed=123)
     a1, _ = pol.predict(obs, deterministic=True)
     a2, _ = pol.predict(obs, deterministic=True)
