@@ -218,8 +218,10 @@ def _rule_entries(e: Entry) -> list[Entry]:
     rec = getattr(e, "recorder", {}).get("policy")
     mean = np.mean(rec.actions, axis=0) if rec is not None and rec.actions else np.zeros(2)
     zero, shift = (e.name + sfx for sfx in RULE_SUFFIXES)
-    return [Entry(zero, lambda env: FixedAction((0.0, 0.0), zero), e.env_id, dict(e.env_kwargs), "rule"),
-            Entry(shift, lambda env: FixedAction(mean, shift), e.env_id, dict(e.env_kwargs), "rule")]
+    out = [Entry(zero, lambda env: FixedAction((0.0, 0.0), zero), e.env_id, dict(e.env_kwargs), "rule")]
+    if e.env_kwargs.get("action_mode", "absolute") == "absolute":  # a fixed action is a set-point shift only then
+        out.append(Entry(shift, lambda env: FixedAction(mean, shift), e.env_id, dict(e.env_kwargs), "rule"))
+    return out
 
 
 def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
@@ -429,6 +431,12 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
         suite = suite or dict(st)
         groups.update(g)
         settings.update(st.get("groups", {}))
+    pols = {n: set(g) for n, g in groups.items()}
+    every = set.union(*pols.values()) if pols else set()
+    short = {n: sorted(every - p) for n, p in pols.items() if p != every}
+    if short:
+        raise ValueError("--from-json: the groups do not hold the same policies (a mean rank needs every policy in every "
+                         "group): " + "; ".join(f"{n} lacks {', '.join(m)}" for n, m in short.items()))
     order = [n for n in GROUP_NAMES if n in groups] + [n for n in groups if n not in GROUP_NAMES]
     assert suite is not None
     return {"groups": {n: groups[n] for n in order}, "suite": {**suite, "groups": {n: settings[n] for n in order if n in settings}}}

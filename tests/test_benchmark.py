@@ -129,6 +129,12 @@ def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
     with pytest.raises(SystemExit):
         B.main(["--from-json", str(a), str(a)])  # a group twice
     assert "given twice" in capsys.readouterr().err
+    d = tmp_path / "d.json"  # a policy missing from a group: no mean rank over unequal groups
+    assert B.main(["--groups", "mistuned_long", "--controllers", "constant", "--episodes", "1", "--json", str(d), "--no-progress"]) == 0
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        B.main(["--from-json", str(a), str(d)])
+    assert "mistuned_long lacks soft_torque" in capsys.readouterr().err
 
 
 def test_fixed_action_policy():

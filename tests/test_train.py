@@ -271,6 +271,11 @@ def test_invalid_cli_values_give_clear_errors(tmp_path, capsys):
     assert "no checkpoint" in _main_error(capsys, ["--resume", str(run)])
     assert "--algo is required" in _main_error(capsys, [])
     assert "positive number" in _main_error(capsys, ["--algo", "ppo", "--time-limit", "-1"])
+    # the evaluation's env options may not change how the agent acts or what it observes
+    err = _main_error(capsys, ["--algo", "ppo", "--eval-env-kwargs", '{"downhole": false}', "--out", str(tmp_path / "r")])
+    assert "--eval-env-kwargs: downhole: options of the agent" in err and "--env-kwargs" in err
+    err = _main_error(capsys, ["--algo", "ppo", "--env-id", "DrillString-v0", "--env-kwargs", '{"well_pool": 3}', "--out", str(tmp_path / "r")])
+    assert "well_pool are options of DrillStringWells-v0" in err
     assert not (tmp_path / "r").exists()  # nothing is created by a failing command
 
 

@@ -276,9 +276,10 @@ def test_pool_file_and_cache_give_the_same_wells(tmp_path, monkeypatch, small_po
     assert [w.config for w in cached] == [w.config for w in fresh] == [w.config for w in load_pool(out)]
     env = gym.make(WELLS, well_pool=str(out), max_episode_steps=5)
     assert env.unwrapped.well_pool[0].config == fresh[0].config
-    (tmp_path / "bad.json").write_text("{}")
-    with pytest.raises(drill_env.ConfigError, match="not a drill-env well pool"):
-        load_pool(tmp_path / "bad.json")
+    for text in ("{}", "[1, 2]", "not json"):
+        (tmp_path / "bad.json").write_text(text)
+        with pytest.raises(drill_env.ConfigError, match="cannot read a well pool from it"):
+            load_pool(tmp_path / "bad.json")
 
 
 @pytest.mark.parametrize("argv, msg", [(["0", "--out", "x.json"], "N = 0: must be 1 <= N <= 4096"),

@@ -352,6 +352,12 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         env_kwargs.update(args.env_kwargs)
     check_env_kwargs(env_id, env_kwargs)
     eval_env_kwargs = dict(getattr(args, "eval_env_kwargs", None) or {})
+    from ..evaluate import AGENT_OPTIONS
+
+    agent_side = sorted(set(eval_env_kwargs) & set(AGENT_OPTIONS))
+    if agent_side:
+        raise UsageError(f"--eval-env-kwargs: {', '.join(agent_side)}: options of the agent (how it acts and what it observes: "
+                         f"{', '.join(AGENT_OPTIONS)}) cannot differ in the evaluation; set them in --env-kwargs, which both use")
     if eval_env_kwargs:
         check_env_kwargs(env_id, {**env_kwargs, **eval_env_kwargs})
     total = args.total_timesteps or section.pop("n_timesteps", None)

@@ -27,8 +27,9 @@ __all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KE
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
-#: warm-up end states kept per physics (:attr:`Physics.warm_cache`): a well pool's phases, a pinned scenario
-WARM_CACHE_SIZE = 32
+#: warm-up end states kept per physics (:attr:`Physics.warm_cache`): a well pool's phases (up to 64) and
+#: their common warm-up, pinned scenarios
+WARM_CACHE_SIZE = 80
 
 # observation scales (drill_env.envs.spec.SCALES)
 SCALE_OMEGA = spec.SCALES["speed"]  # rad/s (95.5 rpm)
@@ -330,6 +331,7 @@ class Physics:
             return self._restore(s, draw, hit)
         start = self.warm_cache.get(base + (0, 1))
         if start is not None:
+            self.warm_cache.move_to_end(base + (0, 1))
             st, status = self._restore(s, draw, start)
         else:
             st, status = self._warm_attempt(s, draw, lift_ok, last=True)

@@ -115,7 +115,7 @@ def load_pool(path: str | Path) -> list[W.Well]:
 
     try:
         doc = json.loads(Path(path).read_text())
-        if doc.get("format") != "drill-env well pool":
+        if not isinstance(doc, dict) or doc.get("format") != "drill-env well pool":
             raise ValueError("not a drill-env well pool")
         wells = [W.Well(make_config(w["config"]), float(w["rpm"]), float(w["wob_kn"]), float(w["perturbation"]), str(w["regime"]),
                         dict(w.get("description") or {})) for w in doc["wells"]]
@@ -338,9 +338,10 @@ class DrillStringWellsEnv(DrillStringEnv):
     ``seed + i`` bit for bit.
 
     ## Version history
-    * v0 (drill-env 0.2): initial version; then options ``well_pool``, ``well_pool_seed`` and
-      ``start_phases`` and the native batched env (without a pool every trajectory is unchanged, bit
-      for bit).
+    * v0 (drill-env 0.2): initial version; then the generator rejects runaway and stalled operating
+      points (some seeds now draw other operating points or wells), and the options ``well_pool``,
+      ``well_pool_seed`` and ``start_phases`` and the native batched env were added (these leave the
+      trajectories without a pool unchanged, bit for bit).
     """
 
     __doc__ = spec.fill_docstring(__doc__)
