@@ -406,13 +406,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, metavar="OUT.png", help="heatmap of the ranks, policies x groups")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--from-json", nargs="+", default=None, metavar="IN.json",
-                   help="run nothing: combine the groups of earlier --json outputs (e.g. runs of disjoint --groups in "
-                        "parallel, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
+                   help="run nothing: combine earlier --json outputs (runs of other --groups, or of other policies on the "
+                        "same groups, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
     return p
 
 
 def _combine(paths: Sequence[str]) -> dict[str, Any]:
-    """The union of the groups of several ``--json`` outputs (same episodes and seed offset)."""
+    """The union of the groups of several ``--json`` outputs (same episodes and seed offset), and
+    within a group that several hold, the union of their policies (run on the same seeds)."""
     groups: dict[str, Any] = {}
     settings: dict[str, Any] = {}
     suite: dict[str, Any] | None = None
@@ -425,11 +426,18 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
         if suite is not None and (st["episodes"], st["seed_offset"]) != (suite["episodes"], suite["seed_offset"]):
             raise ValueError(f"--from-json {path}: {st['episodes']} episodes from seed offset {st['seed_offset']}, the others "
                              f"{suite['episodes']} from {suite['seed_offset']}: not the same episodes")
-        dup = set(g) & set(groups)
-        if dup:
-            raise ValueError(f"--from-json {path}: group(s) {', '.join(sorted(dup))} given twice")
+        for name, pols in g.items():
+            if name not in groups:
+                groups[name] = dict(pols)
+                continue
+            twice = sorted(set(pols) & set(groups[name]))
+            if twice:
+                raise ValueError(f"--from-json {path}: policy {', '.join(twice)} of group {name} given twice")
+            seeds = {p.get("seed") for p in list(pols.values()) + list(groups[name].values())}
+            if len(seeds) > 1:
+                raise ValueError(f"--from-json {path}: group {name} was run from different seeds {sorted(seeds)}")
+            groups[name].update(pols)
         suite = suite or dict(st)
-        groups.update(g)
         settings.update(st.get("groups", {}))
     pols = {n: set(g) for n, g in groups.items()}
     every = set.union(*pols.values()) if pols else set()

@@ -127,8 +127,13 @@ def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
     whole = B.leaderboard(doc["groups"])
     assert [r["policy"] for r in doc["leaderboard"]] == [r["policy"] for r in whole]
     with pytest.raises(SystemExit):
-        B.main(["--from-json", str(a), str(a)])  # a group twice
-    assert "given twice" in capsys.readouterr().err
+        B.main(["--from-json", str(a), str(a)])  # a policy twice
+    assert "policy constant, soft_torque of group paper given twice" in capsys.readouterr().err
+    # other policies on the same groups: merged per group
+    e, f = tmp_path / "e.json", tmp_path / "f.json"
+    assert B.main(["--suite", "tiny", "--controllers", "z_torque", "--episodes", "1", "--json", str(e), "--no-progress"]) == 0
+    assert B.main(["--from-json", str(a), str(e), "--json", str(f)]) == 0
+    assert set(json.loads(f.read_text())["groups"]["latency"]) == {"constant", "soft_torque", "z_torque"}
     d = tmp_path / "d.json"  # a policy missing from a group: no mean rank over unequal groups
     assert B.main(["--groups", "mistuned_long", "--controllers", "constant", "--episodes", "1", "--json", str(d), "--no-progress"]) == 0
     capsys.readouterr()
