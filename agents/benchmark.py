@@ -56,7 +56,7 @@ import numpy as np
 
 from .evaluate import DEFAULT_SETTLE, SCENARIO_KEYS, Entry, Evaluation, _jsonable, controller_entry, evaluate, model_entry
 
-__all__ = ["FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -335,6 +335,48 @@ def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[d
     return rows
 
 
+#: the goal a trained agent is held to in every group: a return at least the best classical
+#: controller's, and a stick-slip index within this of the best classical one's
+GOAL_INDEX_MARGIN = 0.05
+
+
+def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: str) -> list[dict[str, Any]]:
+    """Per group: ``policy``'s return (per 0.01 s) and stick-slip index against the best classical
+    controller's (``kind == "controller"`` among the group's policies), and whether it meets the goal
+    (return ≥ the best return, index ≤ the best index + :data:`GOAL_INDEX_MARGIN`)."""
+    rows = []
+    for g, pols in groups.items():
+        if policy not in pols:
+            raise ValueError(f"policy {policy!r} is not in group {g!r} (policies: {', '.join(pols)})")
+        ctrl = {n: p for n, p in pols.items() if p.get("kind") == "controller"}
+        if not ctrl:
+            raise ValueError(f"group {g!r} has no classical controller to compare {policy!r} with")
+        br = max(ctrl, key=lambda n: _finite(ctrl[n].get(RANK_METRIC)) if not math.isnan(_finite(ctrl[n].get(RANK_METRIC))) else -math.inf)
+        bi = min(ctrl, key=lambda n: _finite(ctrl[n].get(TIE_METRIC)) if not math.isnan(_finite(ctrl[n].get(TIE_METRIC))) else math.inf)
+        r, i = _finite(pols[policy].get(RANK_METRIC)), _finite(pols[policy].get(TIE_METRIC))
+        r0, i0 = _finite(ctrl[br].get(RANK_METRIC)), _finite(ctrl[bi].get(TIE_METRIC))
+        rows.append({"group": g, "return": r, "best_return": r0, "best_return_by": br, "index": i, "best_index": i0,
+                     "best_index_by": bi, "return_ok": bool(r >= r0), "index_ok": bool(i <= i0 + GOAL_INDEX_MARGIN)})
+    return rows
+
+
+def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool = False) -> str:
+    head = ["group", "return", "best classical return", "index", f"best classical index (+{GOAL_INDEX_MARGIN:g})", "goal"]
+    body = [[r["group"], f"{r['return']:.0f}", f"{r['best_return']:.0f} ({r['best_return_by']})", f"{r['index']:.3f}",
+             f"{r['best_index']:.3f} ({r['best_index_by']})",
+             "met" if r["return_ok"] and r["index_ok"] else ("return only" if r["return_ok"] else ("index only" if r["index_ok"] else "no"))]
+            for r in rows]
+    met = sum(r["return_ok"] and r["index_ok"] for r in rows)
+    title = f"goal of {policy}: met in {met} of {len(rows)} groups (return >= best classical, index <= best classical + {GOAL_INDEX_MARGIN:g})"
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
+    else:
+        w = [max(len(x[j]) for x in [head] + body) for j in range(len(head))]
+        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
+        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(b)) for b in body]
+    return title + "\n\n" + "\n".join(lines)
+
+
 def format_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[str], markdown: bool = False) -> str:
     head = ["#", "policy", "mean rank", *group_names, "mean norm. return"]
     rows = [[str(r["position"]), r["policy"], f"{r['mean_rank']:.2f}", *[str(r["ranks"].get(g, "-")) for g in group_names],
@@ -405,6 +447,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
     p.add_argument("--plot", default=None, metavar="OUT.png", help="heatmap of the ranks, policies x groups")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--goal", action="append", default=[], metavar="POLICY",
+                   help="print, per group, whether POLICY (a name on the leaderboard, e.g. a model's) meets the goal: return at "
+                        f"least the best classical controller's, stick-slip index within {GOAL_INDEX_MARGIN:g} of the best classical one's")
     p.add_argument("--from-json", nargs="+", default=None, metavar="IN.json",
                    help="run nothing: combine earlier --json outputs (runs of other --groups, or of other policies on the "
                         "same groups, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
@@ -450,6 +495,20 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
     return {"groups": {n: groups[n] for n in order}, "suite": {**suite, "groups": {n: settings[n] for n in order if n in settings}}}
 
 
+def _print_goals(p: argparse.ArgumentParser, groups: Mapping[str, Any], policies: Sequence[str], markdown: bool) -> dict[str, Any]:
+    """Print the goal check of each ``--goal`` policy; ``{"goal": {policy: rows}}`` for the JSON (``{}`` without)."""
+    out = {}
+    for pol in policies:
+        try:
+            rows = goal_check(groups, pol)
+        except ValueError as exc:
+            p.error(f"--goal: {exc}")
+        print()
+        print(format_goal(rows, pol, markdown))
+        out[pol] = rows
+    return {"goal": out} if out else {}
+
+
 def main(argv: Iterable[str] | None = None) -> int:
     from drill_env._cli import figure_problem, output_file_problem
 
@@ -472,8 +531,9 @@ def main(argv: Iterable[str] | None = None) -> int:
               f"{doc['suite']['episodes']} paired episodes per policy and group")
         print()
         print(format_leaderboard(board, gnames, markdown=a.markdown))
+        goals = _print_goals(p, doc["groups"], a.goal, a.markdown)
         if a.json:
-            Path(a.json).write_text(json.dumps(_jsonable({**doc, "leaderboard": board}), indent=2, allow_nan=False) + "\n")
+            Path(a.json).write_text(json.dumps(_jsonable({**doc, "leaderboard": board, **goals}), indent=2, allow_nan=False) + "\n")
         if a.plot:
             plot_leaderboard(board, gnames, a.plot)
         return 0
@@ -528,8 +588,9 @@ def main(argv: Iterable[str] | None = None) -> int:
           f"{a.episodes} paired episodes per policy and group")
     print()
     print(format_leaderboard(board, gnames, markdown=a.markdown))
+    goals = _print_goals(p, summaries, a.goal, a.markdown)
     if a.json:
-        doc = {"groups": summaries, "leaderboard": board,
+        doc = {"groups": summaries, "leaderboard": board, **goals,
                "suite": {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
                          "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
                          "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}}

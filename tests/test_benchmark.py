@@ -142,6 +142,22 @@ def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
     assert "mistuned_long lacks soft_torque" in capsys.readouterr().err
 
 
+def test_goal_check_hand_made():
+    def c(ret, ssi):
+        return {**_summ(ret, ssi), "kind": "controller"}
+
+    groups = {"g1": {"x": c(10.0, 0.30), "y": c(8.0, 0.10), "agent": {**_summ(10.0, 0.149), "kind": "model"}},
+              "g2": {"x": c(10.0, 0.30), "agent": {**_summ(9.9, 0.0), "kind": "model"},
+                     "rule": {**_summ(99.0, 0.0), "kind": "rule"}}}  # a rule is no classical controller
+    rows = B.goal_check(groups, "agent")
+    assert [(r["best_return_by"], r["best_index_by"]) for r in rows] == [("x", "y"), ("x", "x")]
+    assert [(r["return_ok"], r["index_ok"]) for r in rows] == [(True, True), (False, True)]
+    text = B.format_goal(rows, "agent", markdown=True)
+    assert "met in 1 of 2 groups" in text and "| g2 | 10 | 10 (x) | 0.000 | 0.300 (x) | index only |" in text
+    with pytest.raises(ValueError, match="not in group"):
+        B.goal_check(groups, "nobody")
+
+
 def test_fixed_action_policy():
     p = B.FixedAction([0.25, -1.0], "shift")
     a, st = p.predict(np.zeros(24), state="s")
