@@ -25,7 +25,7 @@ def main(argv: Iterable[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m drill_env.make_pool", description=__doc__.splitlines()[0],
                                 formatter_class=HelpFormatter)
     p.add_argument("n", type=int, help="wells in the pool (1-4096)")
-    p.add_argument("--seed", type=int, default=0, help="seed of np.random.default_rng (>= 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed (>= 0) of the random generator the wells are drawn from (default: 0)")
     p.add_argument("--ranges", default=None, metavar="JSON", help="generator ranges overriding drill_env.wells.DEFAULT_RANGES")
     p.add_argument("--out", required=True, metavar="FILE.json", help="the pool file")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
