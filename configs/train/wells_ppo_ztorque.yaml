@@ -13,11 +13,12 @@ DrillStringWells-v0:
   normalize: "dict(norm_obs=True, norm_reward=True)"
   n_steps: 128            # 32 x 128 = 4096 intervals per update
   batch_size: 512
-  n_epochs: 10
+  n_epochs: 5
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: !!float 3e-4
-  clip_range: 0.2
+  learning_rate: !!float 1e-4   # 3e-4 (the paper string's value): the KL reached 0.27, the policy pushed the WOB
+  clip_range: 0.1               # until 11 % of the time was off bottom and the return fell (runs/wells_ppo_ztorque_lr3e-4)
+  target_kl: 0.02
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
