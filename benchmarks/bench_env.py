@@ -18,7 +18,6 @@ batched, 10 000 steps/s single on the 6 km well.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import time
 from pathlib import Path
@@ -71,12 +70,12 @@ def bench_batched(env_id: str, steps: int, num_envs: int, seed: int = 0, passes:
 def w6_well():
     """The 6 km catalogue well at its operating point (configs/wells), as a pool of one well."""
     from drill_env.config import load_config
-    from drill_env.wells import Well, torsional_frequencies
+    from drill_env.wells import Well, torsional_frequencies, warmup_perturbation
 
     cfg = load_config(W6)
     rpm, wob = cfg.operation.rpm, cfg.operation.wob_kn
-    kappa = 0.6  # the catalogue's warm-up: 11.2 rad at 87 rev/min, f1 = 0.077 Hz
-    pert = kappa * rpm * 2 * math.pi / 60 / (2 * math.pi * float(torsional_frequencies(cfg, 1)[0]))
+    # κ = 0.6: the catalogue's warm-up, 11.2 rad at 87 rev/min, f1 = 0.077 Hz
+    pert = warmup_perturbation(0.6, rpm, float(torsional_frequencies(cfg, 1)[0]))
     return Well(cfg, rpm, wob, pert, "first_mode", {"length_m": cfg.string.length})
 
 

@@ -23,13 +23,13 @@ _HERE = Path(__file__).resolve().parent
 KERNEL_SOURCES = ("bit_rock.py", "integrator.py", "envs/kernel.py", "metrics.py", "units.py", "envs/spec.py")
 
 
-def kernel_source_hash() -> str:
-    """SHA-256 over the kernel sources (first 16 hex digits)."""
-    h = hashlib.sha256()
-    for name in KERNEL_SOURCES:
+def kernel_source_hash(names: tuple[str, ...] = KERNEL_SOURCES, salt: bytes = b"", digits: int = 16) -> str:
+    """SHA-256 over ``salt`` and the package sources ``names`` (default: the kernels; first ``digits`` hex digits)."""
+    h = hashlib.sha256(salt)
+    for name in names:
         h.update(name.encode())
         h.update((_HERE / name).read_bytes())
-    return h.hexdigest()[:16]
+    return h.hexdigest()[:digits]
 
 
 def configure() -> str:

@@ -60,6 +60,7 @@ __all__ = [
     "warmup_check",
     "well_summary",
     "torsional_frequencies",
+    "warmup_perturbation",
     "well_context",
     "describe_config",
     "REGIMES",
@@ -194,6 +195,12 @@ DEFAULT_RANGES: dict[str, Any] = {
     "horizon_s": WARMUP_HORIZON,  # the first stick must come within it [s]
     "element_length": ELEMENT_LENGTH,  # [m]
 }
+
+
+def warmup_perturbation(kappa: float, rpm: float, f1_hz: float) -> float:
+    """The warm-up perturbation ``κ Ω_0/ω_1`` [rad at the bit] (``ω_1 = 2π f_1``): a first-mode
+    twist whose bit-speed amplitude is ``κ`` times the rig speed ``Ω_0``."""
+    return kappa * rpm_to_rad(rpm) / (2.0 * math.pi * f1_hz)
 
 
 def torsional_frequencies(cfg: DrillConfig, count: int = 4) -> np.ndarray:
@@ -522,8 +529,7 @@ def _operating_point(rng: np.random.Generator, cfg: DrillConfig, desc: dict[str,
         stats["operating_points"] = stats.get("operating_points", 0) + 1
         if wob >= 0.9 * cfg.string_weight:
             continue
-        omega = rpm_to_rad(rpm)
-        pert = kappa * omega / (2.0 * math.pi * f1)
+        pert = warmup_perturbation(kappa, rpm, f1)
         res = warmup_check(cfg, rpm, wob / 1e3, pert, horizon=r["horizon_s"], stop_on_lift=not high, f1_hz=f1)
         if not res.sticks:
             continue

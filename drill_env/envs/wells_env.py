@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
-import math
 import os
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
@@ -15,7 +13,6 @@ import numpy as np
 
 from .. import wells as W
 from ..config import ConfigError, DrillConfig, load_config
-from ..units import rpm_to_rad
 from . import spec
 from .config import EnvConfig
 from .core import Physics
@@ -62,15 +59,10 @@ def pool_cache_dir() -> Path:
 def _pool_key(n: int, seed: int, ranges: Mapping[str, Any]) -> str:
     """Hash of what a pool depends on: its size, seed and ranges, and every physics source (an edit
     of the generator or the physics draws the pool afresh)."""
-    h = hashlib.sha256(json.dumps([n, seed, sorted((k, list(v) if isinstance(v, tuple) else v) for k, v in ranges.items())],
-                                  default=str).encode())
-    from .._numba_cache import KERNEL_SOURCES
+    from .._numba_cache import KERNEL_SOURCES, kernel_source_hash
 
-    here = Path(__file__).resolve().parent.parent
-    for name in sorted(set(KERNEL_SOURCES + POOL_SOURCES)):
-        h.update(name.encode())
-        h.update((here / name).read_bytes())
-    return h.hexdigest()[:20]
+    salt = json.dumps([n, seed, sorted((k, list(v) if isinstance(v, tuple) else v) for k, v in ranges.items())], default=str).encode()
+    return kernel_source_hash(tuple(sorted(set(KERNEL_SOURCES + POOL_SOURCES))), salt, 20)
 
 
 def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True, **ranges: Any) -> list[W.Well]:
@@ -203,7 +195,7 @@ class WellSource:
                 return W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, {**w.description, "operating_point": "searched"})
         rpm, wob = cfg.operation.rpm, cfg.operation.wob_kn
         f1 = self.physics_for(cfg).well_context["well_f1"]
-        pert = FALLBACK_KAPPA * rpm_to_rad(rpm) / (2.0 * math.pi * f1)
+        pert = W.warmup_perturbation(FALLBACK_KAPPA, rpm, f1)
         return W.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
 
     def choose(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Physics, dict[str, Any], int, dict[str, Any]]:
