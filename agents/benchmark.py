@@ -197,26 +197,23 @@ def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos:
 
         band = float(g.env_kwargs.get("wob_band_kn", EnvConfig.model_fields["wob_band_kn"].default))
         out.append(dataclasses.replace(controller_entry("z_torque", g.env_id, g.env_kwargs, tune, wob_offset_kn=-band), name=EDGE_RULE))
-    for path, algo in zip(models, algos):
-        e = model_entry(path, algo, g.env_id, g.env_kwargs)
-        if rules:
-            rec: dict[str, _Recorder] = {}
-            make = e.make
-
-            def recording(env, make=make, rec=rec):
-                rec["policy"] = _Recorder(make(env))
-                return rec["policy"]
-
-            e = dataclasses.replace(e, make=recording)
-            e.recorder = rec  # type: ignore[attr-defined]
-        out.append(e)
-    return out
+    return out + [model_entry(path, algo, g.env_id, g.env_kwargs) for path, algo in zip(models, algos)]
 
 
-def _rule_entries(e: Entry) -> list[Entry]:
-    """The fixed-action rules of a model just evaluated (its recorded mean action)."""
-    rec = getattr(e, "recorder", {}).get("policy")
-    mean = np.mean(rec.actions, axis=0) if rec is not None and rec.actions else np.zeros(2)
+def _recording(e: Entry) -> tuple[Entry, list[_Recorder]]:
+    """``e`` whose policy keeps its actions (in the returned list's recorder once built)."""
+    made: list[_Recorder] = []
+
+    def make(env: Any) -> _Recorder:
+        made.append(_Recorder(e.make(env)))
+        return made[-1]
+
+    return dataclasses.replace(e, make=make), made
+
+
+def _rule_entries(e: Entry, actions: Sequence[np.ndarray]) -> list[Entry]:
+    """The fixed-action rules of a model just evaluated, from the actions it took."""
+    mean = np.mean(actions, axis=0) if len(actions) else np.zeros(2)
     zero, shift = (e.name + sfx for sfx in RULE_SUFFIXES)
     out = [Entry(zero, lambda env: FixedAction((0.0, 0.0), zero), e.env_id, dict(e.env_kwargs), "rule")]
     if e.env_kwargs.get("action_mode", "absolute") == "absolute":  # a fixed action is a set-point shift only then
@@ -261,14 +258,16 @@ def run_suite(groups: Sequence[Group], controllers: Sequence[str], models: Seque
         for g in groups:
             evs = []
             for e in _entries(g, controllers, models, algos, rules):
-                todo = [e]
+                rec = rules and e.kind == "model"
+                run, made = _recording(e) if rec else (e, [])
+                todo = [run]
                 while todo:
                     x = todo.pop(0)
                     bar.set_postfix_str(f"{g.name}: {x.name}")
                     evs.append(evaluate([x], episodes, g.seed + seed_offset, settle, progress=False))
                     bar.update(1)
-                    if rules and x.kind == "model":
-                        todo += _rule_entries(x)
+                    if x is run and rec:
+                        todo += _rule_entries(e, [a for r in made for a in r.actions])
             out[g.name] = _merge(evs, settle)
     finally:
         bar.close()
@@ -340,6 +339,11 @@ def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[d
 GOAL_INDEX_MARGIN = 0.05
 
 
+def _finite_or(x: Any, missing: float) -> float:
+    v = _finite(x)
+    return missing if math.isnan(v) else v
+
+
 def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: str) -> list[dict[str, Any]]:
     """Per group: ``policy``'s return (per 0.01 s) and stick-slip index against the best classical
     controller's (``kind == "controller"`` among the group's policies), and whether it meets the goal
@@ -351,8 +355,8 @@ def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: st
         ctrl = {n: p for n, p in pols.items() if p.get("kind") == "controller"}
         if not ctrl:
             raise ValueError(f"group {g!r} has no classical controller to compare {policy!r} with")
-        br = max(ctrl, key=lambda n: _finite(ctrl[n].get(RANK_METRIC)) if not math.isnan(_finite(ctrl[n].get(RANK_METRIC))) else -math.inf)
-        bi = min(ctrl, key=lambda n: _finite(ctrl[n].get(TIE_METRIC)) if not math.isnan(_finite(ctrl[n].get(TIE_METRIC))) else math.inf)
+        br = max(ctrl, key=lambda n: _finite_or(ctrl[n].get(RANK_METRIC), -math.inf))
+        bi = min(ctrl, key=lambda n: _finite_or(ctrl[n].get(TIE_METRIC), math.inf))
         r, i = _finite(pols[policy].get(RANK_METRIC)), _finite(pols[policy].get(TIE_METRIC))
         r0, i0 = _finite(ctrl[br].get(RANK_METRIC)), _finite(ctrl[bi].get(TIE_METRIC))
         rows.append({"group": g, "return": r, "best_return": r0, "best_return_by": br, "index": i, "best_index": i0,

@@ -276,10 +276,7 @@ class DrillStringWellsVectorEnv(DrillStringVectorEnv):
 
         args = self._source_args
         del self._source_args
-        # every sub-env's current well stays cached (its warm starts with it)
-        if type(args["physics_cache"]) is int and args["physics_cache"] >= 1:
-            args["physics_cache"] = max(args["physics_cache"], 2 * self.num_envs)
-        self.source = WellSource(self.config, **args)
+        self.source = WellSource(self.config, **args, keep_at_least=2 * self.num_envs)
         return self.source.initial_physics()
 
     def _reset_sub(self, i: int, options: dict[str, Any] | None) -> dict[str, Any]:

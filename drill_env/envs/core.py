@@ -278,12 +278,18 @@ class Physics:
                 break
         return self._start(s, es, obs, dbuf, draw, st, status, attempt)
 
-    def _steady_start(self, s: DrillSystem, draw: dict[str, float]) -> Any:
-        """Set the scenario's rock, the stiff drive and steady drilling plus its perturbation."""
+    @staticmethod
+    def _set_rock(s: DrillSystem, draw: Mapping[str, float]) -> None:
+        """The scenario's rock and interface on ``s`` (configuration, law, constants; the law array
+        written into the batch's row when ``s`` has one)."""
         s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])
         if s._law_view is not None:
             s._law_view[:] = s.law_arr
             s.law_arr = s._law_view
+
+    def _steady_start(self, s: DrillSystem, draw: dict[str, float]) -> Any:
+        """Set the scenario's rock, the stiff drive and steady drilling plus its perturbation."""
+        self._set_rock(s, draw)
         if self.drive_gains is not None:
             s.set_drive(self.stiff_gains[0], self.stiff_gains[1], 0.0, 1.0)
         return s.reset_steady(draw["wob_kn"] * 1e3, draw["rpm"] * RPM, draw["perturbation"])
@@ -343,16 +349,13 @@ class Physics:
         return st, status
 
     def _keep(self, key: tuple, s: DrillSystem, st: Any, status: str) -> None:
-        self.warm_cache[key] = (s.state.copy(), s.surface.copy(), s.p.copy(), s.law_arr.copy(), st, status)
+        self.warm_cache[key] = (s.state.copy(), s.surface.copy(), s.p.copy(), st, status)
         while len(self.warm_cache) > WARM_CACHE_SIZE:
             self.warm_cache.popitem(last=False)
 
     def _restore(self, s: DrillSystem, draw: dict[str, float], hit: tuple) -> tuple[Any, str]:
-        state, surface, p, law, st, status = hit
-        s.set_rock(epsilon=draw["epsilon_mpa"] * 1e6, mu=draw["mu"])  # the configuration's rock (cfg, law, constants)
-        if s._law_view is not None:
-            s.law_arr = s._law_view
-        s.law_arr[:] = law
+        state, surface, p, st, status = hit
+        self._set_rock(s, draw)  # the law follows from the scenario's rock, as in the warm-up restored
         s.state[:] = state
         s.surface[:] = surface
         s.p[:] = p

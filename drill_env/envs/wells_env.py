@@ -134,7 +134,10 @@ class WellSource:
     generator passed to :meth:`choose`, the sub-env's ``np_random``."""
 
     def __init__(self, ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
-                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8) -> None:
+                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8,
+                 keep_at_least: int = 0) -> None:
+        """``keep_at_least``: the physics cache holds at least this many wells (a batch: every sub-env's
+        current well and its warm-ups), as well as ``physics_cache`` and the whole pool."""
         physics_cache = _check_int("physics_cache", physics_cache, 1)
         if well_ranges is not None and not isinstance(well_ranges, Mapping):
             raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
@@ -161,7 +164,7 @@ class WellSource:
                 raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
                                   f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
                                   f"a non-empty list of drill_env.wells.Well, or None")
-        size = max(physics_cache, len(self.pool) if self.pool else 0)
+        size = max(physics_cache, keep_at_least, len(self.pool) if self.pool else 0)
         self.physics_cache = size
         self._cache: OrderedDict[str, Physics] = OrderedDict()
 
