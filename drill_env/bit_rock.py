@@ -13,13 +13,26 @@ Forces on an ``n``-bladed drag bit of radius ``a`` drilling rock of intrinsic sp
   below the surface cuts it down to the bit depth; off bottom (``d < 0``) or moving backwards it
   cuts nothing. For forward rotation without lift-off this is the paper's state-dependent delay,
   ``s(Φ) = U(t − t_n)`` with ``Φ(t) − Φ(t − t_n) = 2π/n``;
-* regimes: forward slip (``Ω > 0``) with ``V > 0`` (``W_f = W_fs``), ``V < 0`` (``W_f = 0``) or
-  axial stick ``V = 0`` (``W_f`` anywhere in ``[0, W_fs]`` as axial balance requires: Filippov's
-  convex set-valued law); torsional stick (``Ω = V = 0``) held while the torque the string brings to
-  the bit lies in the friction band ``[−T_fs, T_c + T_fs]``; backward rotation (``Ω < 0``, below
-  ``−T_fs``): no cutting, reversed wear-flat friction ``T = −½ a γ μ W_f``, ``W = W_f``, until the
-  bit comes to rest inside the band again; off bottom (``d < 0``, bit bouncing): no contact,
-  ``W = T = 0``, the bit flies under the string's forces until it meets the surface again.
+* unilateral contact (docs/MODEL.md, "Unilateral contact"): the rock pushes, never pulls
+  (``W >= 0`` always), and a bit that does not cut does not sink into it. With ``W_r`` the axial
+  force and ``T_r`` the torque the string brings to a bit held still:
+
+  - forward slip (``Ω > 0``): ``V > 0`` (``W_f = W_fs``), ``V < 0`` (``W_f = 0``) or axial stick
+    ``V = 0`` (``W_f`` anywhere in ``[0, W_fs]`` as axial balance requires: Filippov's convex
+    set-valued law);
+  - torsional stick (``Ω = 0``): pushed down (``W_r >= 0``) the bit is held, ``V = 0``, ``W = W_r``
+    with no upper bound, while ``T_r`` lies in the friction band ``[−T_fs, T_c + T_fs]``; pulled up
+    (``W_r < 0``) it rises with ``W = 0`` and holds torque through the cutting faces engaged ahead
+    only, band ``[0, T_c]`` (``LIFTING``);
+  - backward rotation (``Ω < 0``, below the band): no cutting; pushed down the bit is held axially
+    (``V = 0``, ``W = W_r``) and the wear flats bear ``W_f = min(W_r, W_fs)``, friction
+    ``T = −½ a γ μ W_f`` opposing the rotation; pulled up it rises with ``W = T = 0``;
+  - off bottom (``d < 0``, bit bouncing): no contact, ``W = T = 0``, the bit flies under the string's
+    forces until it meets the surface again.
+
+  ``backward_rotation: hindered`` is the paper's assumption (its §2.3.3): a bit at rest never turns
+  backwards, and the steps at which the allowed law would turn it are reported
+  (:func:`backward_detected`).
 
 :func:`solve_bit` applies the law implicitly at the velocity level (Moreau-type time stepping): it
 receives the bit's velocities at the end of the step *without* the bit forces (``V_f``, ``Ω_f``)
@@ -48,8 +61,9 @@ SLIP_UP = 2  # Ω > 0, V < 0: wear flats lose contact
 STICK = 3  # Ω = 0, V = 0: torsional stick
 BOUNCE = 4  # d < 0: off bottom, no contact
 BACKWARD = 5  # Ω < 0, d >= 0: backward rotation, reversed wear-flat friction, no cutting
+LIFTING = 6  # Ω = 0, V < 0, W = 0: at rest torsionally while the string lifts the bit (cutting faces hold T)
 
-BACKWARD_AXIAL = ("filippov", "held")  # axial laws while the bit turns backwards (BitRockLaw)
+BACKWARD_ROTATION = ("allowed", "hindered")  # the two laws of a bit at rest under negative torque (BitRockLaw)
 
 REGIME_NAMES = {
     SLIP_DOWN: "slip, V>0",
@@ -58,6 +72,7 @@ REGIME_NAMES = {
     STICK: "torsional stick",
     BOUNCE: "off bottom (bit bouncing)",
     BACKWARD: "backward rotation",
+    LIFTING: "torsional stick, lifted",
 }
 
 __all__ = [
@@ -67,10 +82,13 @@ __all__ = [
     "STICK",
     "BOUNCE",
     "BACKWARD",
-    "BACKWARD_AXIAL",
+    "LIFTING",
+    "BACKWARD_ROTATION",
     "REGIME_NAMES",
     "BitRockLaw",
     "solve_bit",
+    "is_stuck",
+    "backward_detected",
     "surface_ahead",
     "sweep_surface",
 ]
@@ -80,17 +98,17 @@ class BitRockLaw:
     """The interface constants of one configuration, and the steady-drilling formulas.
 
     ``law.array()`` packs the constants for the numba kernel in the order :func:`solve_bit` reads.
-    ``backward_axial`` is the axial law while the bit turns backwards: ``"filippov"`` (docs/MODEL.md:
-    the wear flats alone bear the bit, ``W = W_f ≤ W_fs``, so a bit pushed harder sinks without
-    cutting) or ``"held"`` (the rock holds a bit pushed down, as in torsional stick: ``V = 0``,
-    ``W`` the reaction, the friction fully mobilised).
+    ``backward_rotation`` is what a bit at rest does under a torque below the friction band:
+    ``"allowed"`` (it turns backwards, docs/MODEL.md) or ``"hindered"`` (the paper's assumption: the
+    wear-flat friction hinders it, the bit stays at rest and the step is flagged by
+    :func:`backward_detected`).
     """
 
     def __init__(self, radius: float, blades: int, wear_flat_length: float, gamma: float, epsilon: float, zeta: float, sigma: float, mu: float,
-                 backward_axial: str = "filippov") -> None:
-        if backward_axial not in BACKWARD_AXIAL:
-            raise ValueError(f"backward_axial = {backward_axial!r} (valid: {', '.join(BACKWARD_AXIAL)})")
-        self.backward_axial = backward_axial
+                 backward_rotation: str = "allowed") -> None:
+        if backward_rotation not in BACKWARD_ROTATION:
+            raise ValueError(f"backward_rotation = {backward_rotation!r} (valid: {', '.join(BACKWARD_ROTATION)})")
+        self.backward_rotation = backward_rotation
         self.a, self.n = radius, int(blades)
         self.ell, self.gamma = wear_flat_length, gamma
         self.epsilon, self.zeta, self.sigma, self.mu = epsilon, zeta, sigma, mu
@@ -105,11 +123,11 @@ class BitRockLaw:
     @classmethod
     def from_config(cls, cfg: DrillConfig) -> BitRockLaw:
         b, r = cfg.bit, cfg.rock
-        return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_axial)
+        return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_rotation)
 
     def array(self) -> np.ndarray:
-        held = 1.0 if self.backward_axial == "held" else 0.0
-        return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm, held])
+        hindered = 1.0 if self.backward_rotation == "hindered" else 0.0
+        return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm, hindered])
 
     # steady drilling (docs/MODEL.md section 4)
     def depth_of_cut(self, wob: float) -> float:
@@ -152,7 +170,9 @@ def surface_ahead(surf, dphi, blade, phi):
 @njit(cache=True, inline="always")
 def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
     """Move the blades over one step from bit angle ``phi0`` (bit depth ``u0``) to ``phi1`` (``u1``) and
-    cut the rock surface ``surf``; returns the new ``(k, pending)``.
+    cut the rock surface ``surf``; returns the new ``(k, pending)`` and ``raised``, the sum of the
+    depths by which grid points were cut deeper (each ``>= 0``: the sum of the surface only grows, and
+    the caller keeps it to measure the hole bottom without summing the grid).
 
     ``k`` is the grid point the blades passed last (``k dphi <= Φ < (k + 1) dphi``, whole angles,
     not reduced) and ``pending`` the depth they cut there. A cut becomes part of the surface once the
@@ -164,12 +184,14 @@ def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
     at once, so the blade then sits over its own cut whether or not it recrosses a grid point.
     """
     nh = surf.size
+    raised = 0.0
     if phi1 > phi0:
         while (k + 1.0) * dphi <= phi1:
             j = int(k) % nh
             if j < 0:
                 j += nh
             if pending > surf[j]:
+                raised += pending - surf[j]
                 surf[j] = pending
             k += 1.0
             f = ((k * dphi) - phi0) / (phi1 - phi0)
@@ -181,11 +203,12 @@ def sweep_surface(surf, dphi, k, pending, phi0, phi1, u0, u1):
         if j < 0:
             j += nh
         if pending > surf[j]:
+            raised += pending - surf[j]
             surf[j] = pending
         pending = -np.inf
         while k * dphi > phi1:
             k -= 1.0
-    return k, pending
+    return k, pending, raised
 
 
 @njit(cache=True, inline="always")
@@ -196,16 +219,20 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     velocities at the end of the step without bit forces; ``a_u = dt/m``, ``a_t = dt/I`` the bit
     node's velocity response to a unit force/torque; ``d`` the depth of cut at the start of the
     step (the cutting forces are smooth in the state and are applied explicitly, like the
-    string's elastic forces); ``stuck`` whether the bit was in torsional stick at the start;
-    ``backward`` whether it was turning backwards (``Ω < 0``).
+    string's elastic forces); ``stuck`` whether the bit was in torsional stick at the start
+    (``STICK`` or ``LIFTING``); ``backward`` whether it was turning backwards (``Ω < 0``).
 
-    The set-valued parts are implicit: the wear-flat force ``W_f ∈ [0, W_fs]`` is chosen from the
-    sign of the end-of-step axial velocity (Filippov: ``V = 0`` while the axial balance needs a
-    value inside the interval), the stick torque from the stick condition (held while the string
-    torque at the bit ``T_r`` lies in the friction band ``[−T_fs, T_c + T_fs]``), and the direction
-    of rotation from the sign of the end-of-step bit speed: forward (``Ω > 0``) with cutting and
-    wear-flat friction, backward (``Ω < 0``) with the reversed wear-flat friction alone
-    (``T = −½ a γ μ W_f``, ``W = W_f``). With ``d < 0`` the bit is off bottom: no contact.
+    The contact is unilateral: the rock pushes, never pulls (``W >= 0`` in every regime), and a bit
+    that does not cut does not sink. ``W_r = V_f m/dt`` and ``T_r = Ω_f I/dt`` are the axial force
+    and the torque the string brings to a bit held still. A bit at rest (``Ω = 0``) is held axially
+    while ``W_r >= 0`` (``V = 0``, ``W = W_r``), friction band ``[−T_fs, T_c + T_fs]``; with
+    ``W_r < 0`` the string lifts it (``W = 0``, ``V = V_f``) and, with no load on the wear flats,
+    only the cutting faces engaged ahead hold its torque (band ``[0, T_c]``: ``LIFTING``). Forward
+    slip follows Filippov's rule for the wear-flat force (:func:`_forward_slip`); backward rotation
+    is held axially with the wear flats bearing ``min(W_r, W_fs)`` (:func:`_backward_slip`). With
+    ``law[6] = 1`` (``backward_rotation: hindered``, the paper's §2.3.3) a bit at rest never turns
+    backwards: it is held whatever the negative torque (:func:`backward_detected` flags the steps at
+    which the allowed law would have turned it). With ``d < 0`` the bit is off bottom: no contact.
 
     Returns ``(V, Ω, W, T, W_f, regime)``: end-of-step velocities, weight and torque on bit,
     wear-flat normal force and regime code.
@@ -215,35 +242,55 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     W_fs = law[3]
     T_fs = law[4]
     arm = law[5]
-    held = law[6] > 0.0
+    hindered = law[6] > 0.0
     if d < 0.0:
         return Vf, Wf_, 0.0, 0.0, 0.0, BOUNCE
     W_c = K_w * d
     T_c = K_t * d
     T_r = Wf_ / a_t  # torque the string brings to a bit held still
     W_r = Vf / a_u  # axial force the string brings to a bit held still
+    # upper end of the band a bit at rest holds: cutting faces plus wear flats, or the cutting faces
+    # alone when the string lifts the bit (no load on the wear flats, no friction)
+    upper = T_c + T_fs if W_r >= 0.0 else T_c
     if stuck:
-        if T_r <= T_c + T_fs:
-            if T_r >= -T_fs:
-                return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
-            return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)  # turns backwards (Ω < 0)
-    elif backward:
-        V, Om, W, T, wf, regime = _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)
+        if T_r <= upper:
+            return _at_rest(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, T_r, W_c, T_fs, hindered)
+        return _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)
+    if backward:
+        V, Om, W, T, wf, regime = _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
         if Om < 0.0:
             return V, Om, W, T, wf, regime
-        # it comes to rest: stick inside the friction band (T_r >= −T_fs holds here), or turns
-        # forward at once under a torque above T_c + T_fs
-        if T_r <= T_c + T_fs:
-            return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
+        # it comes to rest (the torque is above the band's lower end here), or turns forward at
+        # once under a torque above the band
+        if T_r <= upper:
+            return _hold(Vf, W_r, T_r, W_c)
         return _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)
     V, Om, W, T, wf, regime = _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)
     if Om > 0.0:
         return V, Om, W, T, wf, regime
-    # the bit comes to rest: torsional stick (axially held as well), unless the wear-flat friction
-    # cannot hold the string's torque against backward rotation
-    if T_r >= -T_fs:
+    # the bit comes to rest (T_r <= upper holds here): stick, unless the torque is below the band
+    return _at_rest(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, T_r, W_c, T_fs, hindered)
+
+
+@njit(cache=True, inline="always")
+def _hold(Vf, W_r, T_r, W_c):
+    """A bit at rest torsionally (``Ω = 0``, ``T = T_r``): held axially while the string pushes
+    (``W_r >= 0``: ``V = 0``, ``W = W_r``, no upper bound, ``STICK``), lifted while it pulls
+    (``W = 0``, ``V = V_f``, ``LIFTING``). Returns ``(V, Ω, W, T, W_f, regime)``."""
+    if W_r >= 0.0:
         return 0.0, 0.0, W_r, T_r, W_r - W_c, STICK
-    return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held)
+    return Vf, 0.0, 0.0, T_r, 0.0, LIFTING
+
+
+@njit(cache=True, inline="always")
+def _at_rest(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, T_r, W_c, T_fs, hindered):
+    """A bit at rest whose torque is at most the band's upper end: held (:func:`_hold`) while the
+    torque is above the lower end (``−T_fs`` held axially, ``0`` lifted), or whatever it is when
+    backward rotation is hindered; below it the bit turns backwards."""
+    lower = -T_fs if W_r >= 0.0 else 0.0
+    if T_r >= lower or hindered:
+        return _hold(Vf, W_r, T_r, W_c)
+    return _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r)
 
 
 @njit(cache=True, inline="always")
@@ -268,22 +315,33 @@ def _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r):
 
 
 @njit(cache=True, inline="always")
-def _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, held):
-    """Backward rotation: no cutting (the cutting faces leave the rock ridge), the wear-flat friction
-    reversed, ``T = −½ a γ μ W_f``, ``W = W_f``, the wear-flat force as in forward slip (Filippov
-    in the axial direction). With ``held`` a bit pushed down harder than ``W_fs`` does not sink: the
-    rock holds it (``V = 0``, ``W = W_r``) with the friction fully mobilised. Returns
+def _backward_slip(Vf, Wf_, a_u, a_t, W_fs, arm, W_r):
+    """Backward rotation: no cutting (the cutting faces leave the rock ridge). Pushed down
+    (``W_r >= 0``) the bit is held axially (``V = 0``, ``W = W_r``: a bit that does not cut does not
+    sink) and the wear flats bear ``W_f = min(W_r, W_fs)``, their friction ``T = −½ a γ μ W_f``
+    opposing the rotation; pulled up it rises with ``W = T = 0``. Returns
     ``(V, Ω, W, T, W_f, BACKWARD)``."""
-    V = Vf - a_u * W_fs
-    if V > 0.0:
-        if held:
-            return 0.0, Wf_ + a_t * arm * W_fs, W_r, -arm * W_fs, W_fs, BACKWARD
-        wf = W_fs
-    else:
-        V = Vf
-        if V < 0.0:
-            wf = 0.0
-        else:
-            V = 0.0
-            wf = W_r
-    return V, Wf_ + a_t * arm * wf, wf, -arm * wf, wf, BACKWARD
+    if W_r >= 0.0:
+        wf = W_r if W_r < W_fs else W_fs
+        return 0.0, Wf_ + a_t * arm * wf, W_r, -arm * wf, wf, BACKWARD
+    return Vf, Wf_, 0.0, 0.0, 0.0, BACKWARD
+
+
+@njit(cache=True, inline="always")
+def is_stuck(regime):
+    """Torsional stick: the bit at rest, held (``STICK``) or lifted by the string (``LIFTING``)."""
+    return regime == STICK or regime == LIFTING
+
+
+@njit(cache=True, inline="always")
+def backward_detected(law, regime, T):
+    """With ``backward_rotation: hindered`` (``law[6] = 1``): a step at which the bit is held at rest
+    under a torque below the band's lower end, where the allowed law would turn it backwards (the
+    paper's criterion, eq. 47, for a bit held down: ``T < −T_fs``; ``T < 0`` for a lifted bit)."""
+    if law[6] <= 0.0:
+        return False
+    if regime == STICK:
+        return T < -law[4]
+    if regime == LIFTING:
+        return T < 0.0
+    return False

@@ -176,6 +176,19 @@ class MaterialConfig(_Frozen):
     rho: float = Field(8000.0, gt=0, description="density [kg/m^3]")
 
 
+#: configuration keys that once existed, and what replaced them (a file or override naming one is refused)
+REMOVED_KEYS = {
+    "bit.backward_axial": "was removed in drill-env 0.3: the contact at the bit is unilateral in every regime (a bit "
+                          "turning backwards is held axially while pushed down and rises while pulled up; docs/MODEL.md). "
+                          "Drop the key; bit.backward_rotation (allowed | hindered) chooses whether a bit at rest may turn "
+                          "backwards",
+}
+
+
+def removed_key_message(path: str, value: Any) -> str:
+    return f"{path} = {value!r} {REMOVED_KEYS[path]}"
+
+
 class BitConfig(_Frozen):
     """Idealised drag bit of ``blades`` radial blades."""
 
@@ -183,11 +196,19 @@ class BitConfig(_Frozen):
     blades: int = Field(4, ge=1, le=64, description="number of blades n")
     wear_flat_length: float = Field(1.2e-3, ge=0, description="total wear-flat length ℓ [m]")
     gamma: float = Field(1.0, gt=0, description="wear-flat orientation/distribution number γ [-]")
-    backward_axial: Literal["filippov", "held"] = Field(
-        "filippov",
-        description="axial law while the bit turns backwards: filippov (the wear flats alone bear it, W <= W_fs: "
-        "pushed harder it sinks without cutting; docs/MODEL.md) | held (the rock holds a bit pushed down, as in stick)",
+    backward_rotation: Literal["allowed", "hindered"] = Field(
+        "allowed",
+        description="a bit at rest under a torque below the friction band: allowed (it turns backwards; docs/MODEL.md) | "
+        "hindered (the paper's assumption: friction hinders it, the bit stays at rest and the instants are reported)",
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _removed_keys(cls, data: Any) -> Any:
+        if isinstance(data, Mapping):
+            for key in REMOVED_KEYS.keys() & {f"bit.{k}" for k in data}:
+                raise ValueError(removed_key_message(key, data[key.split(".", 1)[1]]))
+        return data
 
 
 class RockConfig(_Frozen):
@@ -438,6 +459,8 @@ def _format_error(exc: ValidationError, model: type[BaseModel] | None = None, ti
 
 def set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
     """Set ``data["a"]["b"] = value`` for ``dotted = "a.b"`` (list indices allowed: ``string.sections.1.length``)."""
+    if dotted in REMOVED_KEYS:
+        raise ConfigError(removed_key_message(dotted, value))
     parts = dotted.split(".")
     node: Any = data
     for i, key in enumerate(parts[:-1]):
@@ -462,6 +485,8 @@ def _merge(base: dict[str, Any], upd: Mapping[str, Any], prefix: str = "") -> No
         if "." in key:
             set_path(base, key, val)
             continue
+        if prefix + key in REMOVED_KEYS:
+            raise ConfigError(removed_key_message(prefix + key, val))
         if key not in base:
             raise ConfigError(f"unknown configuration key {prefix + key!r}")
         if isinstance(val, Mapping) and isinstance(base[key], dict):

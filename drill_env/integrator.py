@@ -28,6 +28,10 @@ velocity level (Moreau-type time stepping)::
   the blades cut the grid points they swept (:func:`drill_env.bit_rock.sweep_surface`). Memory is
   bounded whatever the delay; nothing is cut while the bit is stuck, off bottom or turning
   backwards, so lift-off, flight, landing and backward rotation need no special bookkeeping.
+* The hole bottom is the mean depth of that surface grid: the scalar ``S_SURF_SUM`` keeps the grid's
+  sum (each cut adds what it deepened, never a negative amount), so the hole depth only grows and
+  costs one addition per cut grid point. Rate of penetration and specific energy are measured on it
+  (``A_HOLE0``, ``A_HOLE1``; channel ``hole_depth``), not on the bit's position.
 * Off bottom (``d < 0``) the bit flies free (``W = T = 0``) and lands on the surface it left. With
   ``p[P_STOP_ON_BOUNCE] = 1`` the run stops at the first lift-off instead (the paper's program).
 
@@ -69,7 +73,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .bit_rock import AXIAL_STICK, BOUNCE, STICK, solve_bit, surface_ahead, sweep_surface
+from .bit_rock import AXIAL_STICK, BOUNCE, backward_detected, is_stuck, solve_bit, surface_ahead, sweep_surface
 
 # ---- parameter vector p ------------------------------------------------------------------
 P_DT = 0  # integration step [s]
@@ -97,7 +101,7 @@ M_ROWS = 5
 # ---- scalars appended to the state -------------------------------------------------------
 S_T = 0  # time [s]
 S_PI_INT = 1  # PI integral of the speed error [rad]
-S_STUCK = 2  # 1 while in torsional stick
+S_STUCK = 2  # 1 while in torsional stick (held or lifted)
 S_REGIME = 3  # regime of the last step
 S_STATUS = 4  # 0 running, 1 stopped at a bounce (P_STOP_ON_BOUNCE)
 S_SURF_K = 5  # grid point the blades passed last (whole angle k * dphi, not reduced)
@@ -113,7 +117,8 @@ S_SP_OMEGA = 14  # speed set-point at the end of the last call [rad/s]
 S_SP_HOOK = 15  # hook load at the end of the last call [N]
 S_T_LP = 16  # low-passed surface torque of the torque-feedback drive [N m]
 S_SURF_PENDING = 17  # depth the blades cut at grid point S_SURF_K, final once they leave its cell [m]
-N_SCALARS = 18
+S_SURF_SUM = 18  # sum of the rock surface's grid depths [m]: the hole bottom is S_SURF_SUM / grid points
+N_SCALARS = 19
 
 # ---- sampled output channels (columns of ``out``; :func:`_record` writes them) -----------
 CHANNELS = (
@@ -126,7 +131,7 @@ CHANNELS = (
     "tob",  # [N m]
     "surface_torque",  # pipe torque in the top element [N m]
     "depth_of_cut",  # [m]
-    "stuck",  # 1/0
+    "stuck",  # 1/0 (torsional stick, held or lifted)
     "bit_depth",  # U at the bit [m]
     "bit_angle",  # Φ at the bit [rad]
     "block_velocity",  # top node axial velocity [m/s]
@@ -134,6 +139,8 @@ CHANNELS = (
     "regime",  # code of drill_env.bit_rock
     "setpoint_omega",  # [rad/s]
     "off_bottom",  # 1 while the depth of cut is negative (bit bouncing)
+    "hole_depth",  # the hole bottom under the blades: mean depth of the rock surface [m]
+    "backward_detected",  # 1 while backward_rotation: hindered holds a bit the allowed law would turn backwards
 )
 C = {name: i for i, name in enumerate(CHANNELS)}
 N_CHANNELS = len(CHANNELS)
@@ -154,8 +161,8 @@ A_BACKWARD = 11  # steps ending with the bit turning backwards (Ω < 0)
 A_AXIAL_STICK = 12
 A_OMEGA_SQ = 13
 A_BIT_ENERGY = 14  # ∫ (T Ω + W V) dt  [J]
-A_DEPTH0 = 15  # bit depth at the start of the call
-A_DEPTH1 = 16  # bit depth at the end
+A_HOLE0 = 15  # hole depth (mean depth of the rock surface) at the start of the call [m]
+A_HOLE1 = 16  # hole depth at the end [m]
 A_TSURF_MIN = 17
 A_TSURF_MAX = 18
 A_TOP_OMEGA_MIN = 19
@@ -167,7 +174,9 @@ A_OFF_BOTTOM = 24  # steps off bottom (d < 0)
 A_LIFTOFFS = 25  # lift-offs (steps that begin a flight)
 A_FLIGHT_MAX = 26  # highest flight above the rock surface, max of −d/n [m]
 A_TOB_MIN = 27  # lowest torque on bit [N m]
-N_ACC = 28
+A_DETECTED = 28  # steps at which backward_rotation: hindered held the bit against backward rotation
+A_DETECT_ENTRIES = 29  # detections (steps that begin a run of detected steps)
+N_ACC = 30
 
 
 def state_size(n_axial: int, n_torsion: int) -> int:
@@ -344,15 +353,21 @@ def _energy_terms(sc, fa, ft, ua, va, pt, wt, dt, e_damp, t_mot, hook, u_top0, p
 
 
 @njit(cache=True, inline="always")
-def _accumulate(acc, ua, va, wt, was_stuck, prev_regime, regime, d, nb, W, T, t_surf, dt):
+def _accumulate(acc, ua, va, wt, was_stuck, prev_regime, regime, d, nb, W, T, t_surf, dt, hole, detected, was_detected):
     """Add one step to the call's statistics ``acc`` (sums, extremes, regime counts, stick entries,
-    lift-offs and the highest flight); ``was_stuck``, ``prev_regime``: the previous step's."""
+    lift-offs and the highest flight, hindered backward rotations); ``was_stuck``, ``prev_regime``,
+    ``was_detected``: the previous step's; ``hole``: the hole depth at the end of the step."""
     ib = ua.size - 1
     om_bit = wt[wt.size - 1]
     v_bit = va[ib]
     w_top = wt[0]
-    if regime == STICK and not was_stuck:
+    stuck = is_stuck(regime)
+    if stuck and not was_stuck:
         acc[A_STICK_ENTRIES] += 1.0
+    if detected:
+        acc[A_DETECTED] += 1.0
+        if not was_detected:
+            acc[A_DETECT_ENTRIES] += 1.0
     if regime == BOUNCE:
         acc[A_OFF_BOTTOM] += 1.0
         if prev_regime != BOUNCE:
@@ -366,7 +381,7 @@ def _accumulate(acc, ua, va, wt, was_stuck, prev_regime, regime, d, nb, W, T, t_
         acc[A_OMEGA_MIN] = om_bit
     if om_bit > acc[A_OMEGA_MAX]:
         acc[A_OMEGA_MAX] = om_bit
-    if regime == STICK:
+    if stuck:
         acc[A_STUCK] += 1.0
     if regime == AXIAL_STICK:
         acc[A_AXIAL_STICK] += 1.0
@@ -392,11 +407,11 @@ def _accumulate(acc, ua, va, wt, was_stuck, prev_regime, regime, d, nb, W, T, t_
         acc[A_WOB_MIN] = W
     if W > acc[A_WOB_MAX]:
         acc[A_WOB_MAX] = W
-    acc[A_DEPTH1] = ua[ib]
+    acc[A_HOLE1] = hole
 
 
 @njit(cache=True, inline="always")
-def _record(o, sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime):
+def _record(o, sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime, hole, detected):
     """Write the end-of-step sample ``o`` (one row of ``out``, columns in ``CHANNELS`` order)."""
     ib = ua.size - 1
     jb = pt.size - 1
@@ -409,7 +424,7 @@ def _record(o, sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime):
     o[6] = T
     o[7] = t_surf
     o[8] = d
-    o[9] = 1.0 if regime == STICK else 0.0
+    o[9] = 1.0 if is_stuck(regime) else 0.0
     o[10] = ua[ib]
     o[11] = pt[jb]
     o[12] = va[0]
@@ -417,6 +432,8 @@ def _record(o, sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime):
     o[14] = regime
     o[15] = om_sp
     o[16] = 1.0 if regime == BOUNCE else 0.0
+    o[17] = hole
+    o[18] = 1.0 if detected else 0.0
 
 
 # ---- the kernels -----------------------------------------------------------------------------
@@ -458,8 +475,10 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         ia[i] = dt / ma[i]
     for i in range(nt):
         it[i] = dt / mt[i]
+    inv_nh = 1.0 / surf.size  # the hole depth is the mean of the surface grid
+    was_detected = backward_detected(law, sc[S_REGIME], sc[S_TOB])  # the last step's, across calls
     if acc[A_STEPS] == 0.0:
-        acc[A_DEPTH0] = ua[ib]
+        acc[A_HOLE0] = sc[S_SURF_SUM] * inv_nh
     row = 0
     nrows = out.shape[0]
     steps = 0
@@ -500,13 +519,17 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         _drift(ua, va, dt)
         _drift(pt, wt, dt)
         # the blades cut the rock surface they swept
-        k_s, pend = sweep_surface(surf, dphi, sc[S_SURF_K], sc[S_SURF_PENDING], phi_b, pt[jb], u_b, ua[ib])
+        k_s, pend, raised = sweep_surface(surf, dphi, sc[S_SURF_K], sc[S_SURF_PENDING], phi_b, pt[jb], u_b, ua[ib])
         sc[S_SURF_K] = k_s
         sc[S_SURF_PENDING] = pend
+        sc[S_SURF_SUM] += raised
+        hole = sc[S_SURF_SUM] * inv_nh
+        detected = backward_detected(law, regime, T)
         if track:
             _energy_terms(sc, fa, ft, ua, va, pt, wt, dt, e_damp, t_mot, hook, u_top0, p_top0, u_b, phi_b, W, T)
-        _accumulate(acc, ua, va, wt, was_stuck, sc[S_REGIME], regime, d, nb, W, T, t_surf, dt)
-        sc[S_STUCK] = 1.0 if regime == STICK else 0.0
+        _accumulate(acc, ua, va, wt, was_stuck, sc[S_REGIME], regime, d, nb, W, T, t_surf, dt, hole, detected, was_detected)
+        was_detected = detected
+        sc[S_STUCK] = 1.0 if is_stuck(regime) else 0.0
         sc[S_REGIME] = regime
         sc[S_W] = W
         sc[S_TOB] = T
@@ -514,7 +537,7 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         sc[S_T] += dt
         steps += 1
         if out_every > 0 and (step + 1) % out_every == 0 and row < nrows:
-            _record(out[row], sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime)
+            _record(out[row], sc, ua, va, pt, wt, om_sp, hook, t_surf, t_mot, W, T, d, regime, hole, detected)
             row += 1
     sc[S_SP_OMEGA] = ctrl[1]
     sc[S_SP_HOOK] = ctrl[3]

@@ -20,8 +20,10 @@ Definitions and their edge cases (each pinned in ``tests/test_metrics.py``):
 * **stuck fraction**, **time off bottom** (:func:`fraction`): the mean of the per-sample fractions
   (a 1/0 flag per sample, or the fraction of each control interval); ``nan`` for an empty series.
   Lift-offs count the 0 → >0 transitions, a series that starts off bottom counting one.
-* **ROP** (:func:`rate_of_penetration`): drilled depth / duration (negative when the bit rose);
-  ``nan`` for a duration ≤ 0. Over equal control intervals it is the mean of the per-interval ROP
+* **ROP** (:func:`rate_of_penetration`): drilled depth / duration; ``nan`` for a duration ≤ 0. The
+  drilled depth is the growth of the hole depth (the mean depth of the rock surface under the
+  blades, ``drill_env.integrator``), so it is never negative and a bit that lifts off and lands
+  drills only what it cut. Over equal control intervals it is the mean of the per-interval ROP
   (:func:`interval_rop`).
 * **MSE** (:func:`specific_energy`): bit work / drilled volume ``W / (π a² Δz)``; ``inf`` when
   nothing was drilled (``Δz ≤ 0``), also with no work done. Over control intervals
@@ -173,14 +175,19 @@ def off_bottom_metrics(off_bottom: Sequence[float] | np.ndarray) -> dict[str, An
 def series_metrics(t: Sequence[float] | np.ndarray, omega: Sequence[float] | np.ndarray, stuck: Sequence[float] | np.ndarray,
                    depth: Sequence[float] | np.ndarray, tob: Sequence[float] | np.ndarray, wob: Sequence[float] | np.ndarray,
                    bit_velocity: Sequence[float] | np.ndarray, bit_area: float, t_from: float = 0.0,
-                   off_bottom: Sequence[float] | np.ndarray | None = None) -> dict[str, Any]:
+                   off_bottom: Sequence[float] | np.ndarray | None = None,
+                   bit_depth: Sequence[float] | np.ndarray | None = None) -> dict[str, Any]:
     """Metrics of a sampled run from ``t_from`` on (``{}`` with fewer than two samples there).
+
+    ``depth`` is the hole depth (the hole bottom under the blades, which only grows): the drilled
+    depth is measured on it, not on the bit's position, which oscillates and lifts off.
 
     Keys: ``stick_slip_index``, ``stuck_fraction``, ``rop_m_per_h`` (mean rate of penetration),
     ``mse_mpa`` (mechanical specific energy: bit work, trapezoidal over the samples, per drilled
     volume), ``dominant_frequency_hz`` (of bit speed), ``omega_min``, ``omega_max``, ``omega_mean``
     [rad/s], ``onset_s``, ``backward_fraction`` (of the samples with bit speed < 0) and, when the 1/0
-    series ``off_bottom`` is given, ``off_bottom_fraction`` and ``liftoffs``.
+    series ``off_bottom`` is given, ``off_bottom_fraction`` and ``liftoffs``; when ``bit_depth`` is
+    given, ``bit_advance_m_per_h``: the bit's own advance over the same time (a diagnostic).
     """
     t = np.asarray(t)
     m = t >= t_from
@@ -204,7 +211,12 @@ def series_metrics(t: Sequence[float] | np.ndarray, omega: Sequence[float] | np.
         "onset_s": onset_time(t, stuck),
         "backward_fraction": fraction(om < 0.0),
         **({} if off_bottom is None else off_bottom_metrics(np.asarray(off_bottom)[m])),
+        **({} if bit_depth is None else {"bit_advance_m_per_h": _advance(np.asarray(bit_depth)[m], dur)}),
     }
+
+
+def _advance(depth: np.ndarray, duration: float) -> float:
+    return float(rate_of_penetration(float(depth[-1] - depth[0]), float(duration)) * 3600.0)
 
 
 def interval_series_metrics(t: Sequence[float] | np.ndarray, omega: Sequence[float] | np.ndarray, stuck: Sequence[float] | np.ndarray,

@@ -63,11 +63,13 @@ UNITS = {
     "surface_torque": "N m",
     "motor_torque": "N m",
     "depth_of_cut": "m per revolution",
-    "bit_depth": "m",
+    "bit_depth": "m (the bit's own position: oscillates and lifts off)",
+    "hole_depth": "m (the hole bottom under the blades, mean depth of the rock surface: only grows)",
     "stuck": "1 while the bit is in torsional stick",
     "regime": "drill_env.bit_rock regime code",
     "off_bottom": "1 while the bit is off bottom (depth of cut < 0)",
     "backward": "1 while the bit turns backwards (bit speed < 0)",
+    "backward_detected": "1 while bit.backward_rotation: hindered holds a bit that the allowed law would turn backwards",
 }
 
 
@@ -97,8 +99,8 @@ class SimulationResult:
         """Limit-cycle metrics from ``t_from`` [s] on (see :func:`drill_env.metrics.series_metrics`)."""
         s = self.series
         out = series_metrics(
-            s["t"], rpm_to_rad(s["bit_rpm"]), s["stuck"], s["bit_depth"], s["tob"], s["wob"], s["bit_velocity"],
-            math.pi * self.meta["bit_radius"] ** 2, t_from, off_bottom=s.get("off_bottom"),
+            s["t"], rpm_to_rad(s["bit_rpm"]), s["stuck"], s["hole_depth"], s["tob"], s["wob"], s["bit_velocity"],
+            math.pi * self.meta["bit_radius"] ** 2, t_from, off_bottom=s.get("off_bottom"), bit_depth=s["bit_depth"],
         )
         out["status"] = self.status
         return out
@@ -149,6 +151,7 @@ def simulate(
     progress: bool = False,
     track_energy: bool = False,
     on_bounce: str | None = None,
+    backward_rotation: str | None = None,
 ) -> SimulationResult:
     """Run the drillstring at constant controls and return the sampled time series.
 
@@ -167,17 +170,25 @@ def simulate(
     track_energy: also accumulate the energy balance (``result.energy``).
     on_bounce: ``"continue"`` (drill on through lift-offs) or ``"stop"`` (stop at the first, as the
         paper); default ``config.numerics.on_bounce``.
+    backward_rotation: ``"allowed"`` (a bit at rest under a torque below the friction band turns
+        backwards) or ``"hindered"`` (it stays at rest, as the paper assumes, and the instants are
+        reported); default ``config.bit.backward_rotation``.
 
     ``result.summary`` holds figures over the whole run counted at every integration step:
     ``off_bottom_fraction``, ``liftoffs``, ``max_flight_m`` (highest flight above the rock surface),
-    ``backward_fraction`` (time turning backwards), ``min_bit_rpm``, ``stuck_fraction``,
-    ``min_tob`` [N m].
+    ``backward_fraction`` (time turning backwards), ``min_bit_rpm``, ``max_bit_rpm``, ``stuck_fraction``,
+    ``min_tob`` [N m], ``min_wob``, ``max_wob`` [N], ``drilled_m`` (growth of the hole depth), and with
+    ``backward_rotation="hindered"`` the paper's detections: ``backward_detected_fraction`` (time held
+    against backward rotation), ``backward_detections`` (how many times) and
+    ``backward_detected_times`` [s] (when each began, at the sampling interval; the first 1000).
     """
-    cfg, sys_, every = _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce)
+    cfg, sys_, every = _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce,
+                              backward_rotation)
     return _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy)
 
 
-def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce=None):
+def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce=None,
+           backward_rotation=None):
     """Validate every input of :func:`simulate` and build the system (cheap; nothing is simulated)."""
     cfg = config if isinstance(config, DrillConfig) else load_config(config)
     overrides = {}
@@ -191,6 +202,8 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
         overrides["model"] = model
     if on_bounce is not None:
         overrides["numerics.on_bounce"] = on_bounce
+    if backward_rotation is not None:
+        overrides["bit.backward_rotation"] = backward_rotation
     if overrides:
         cfg = cfg.replace(**overrides)
     if not (duration > 0 and math.isfinite(duration)):
@@ -261,10 +274,12 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         "motor_torque": out[:, c["motor_torque"]],
         "depth_of_cut": out[:, c["depth_of_cut"]],
         "bit_depth": out[:, c["bit_depth"]],
+        "hole_depth": out[:, c["hole_depth"]],
         "stuck": out[:, c["stuck"]].astype(np.int8),
         "regime": out[:, c["regime"]].astype(np.int8),
         "off_bottom": out[:, c["off_bottom"]].astype(np.int8),
         "backward": (out[:, c["bit_omega"]] < 0.0).astype(np.int8),
+        "backward_detected": out[:, c["backward_detected"]].astype(np.int8),
     }
     status = "bounced" if sys_.stopped else "ok"
     acc = sys_.acc
@@ -277,6 +292,13 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         "min_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MIN])) if acc[ig.A_STEPS] > 0 else float("nan"),
         "stuck_fraction": float(acc[ig.A_STUCK] / steps),
         "min_tob": float(acc[ig.A_TOB_MIN]) if acc[ig.A_STEPS] > 0 else float("nan"),
+        "max_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MAX])) if acc[ig.A_STEPS] > 0 else float("nan"),
+        "min_wob": float(acc[ig.A_WOB_MIN]) if acc[ig.A_STEPS] > 0 else float("nan"),
+        "max_wob": float(acc[ig.A_WOB_MAX]) if acc[ig.A_STEPS] > 0 else float("nan"),
+        "drilled_m": float(acc[ig.A_HOLE1] - acc[ig.A_HOLE0]),
+        "backward_detected_fraction": float(acc[ig.A_DETECTED] / steps),
+        "backward_detections": int(acc[ig.A_DETECT_ENTRIES]),
+        "backward_detected_times": _onsets(series["t"], series["backward_detected"]),
     }
     meta = {
         "model": cfg.model,
@@ -287,6 +309,7 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         "sample_dt": sample_dt,
         "perturbation_rad": perturbation,
         "on_bounce": cfg.numerics.on_bounce,
+        "backward_rotation": cfg.bit.backward_rotation,
         "bit_radius": cfg.bit.radius,
         "steady": {"tob": st.tob, "depth_of_cut": st.depth_of_cut, "rop_m_per_h": st.rop * 3600, "hook_load": st.hook_load},
         "config": cfg.to_dict(),
@@ -308,6 +331,13 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
     return SimulationResult(series, status, sys_.time, meta, energy, summary)
 
 
+def _onsets(t: np.ndarray, flag: np.ndarray, limit: int = 1000) -> list[float]:
+    """Times [s] of the samples at which a 1/0 series turns on (at most ``limit``, the first ones)."""
+    on = np.asarray(flag) > 0
+    idx = np.flatnonzero(on & ~np.concatenate(([False], on[:-1])))
+    return [float(x) for x in np.asarray(t)[idx[:limit]]]
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m drill_env.simulate",
@@ -325,6 +355,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--on-bounce", choices=["continue", "stop"], default=None,
                    help="bit off bottom (depth of cut < 0): drill on through the flight, or stop the run there as the paper did "
                         "(default: numerics.on_bounce of the config, 'continue')")
+    p.add_argument("--backward-rotation", choices=["allowed", "hindered"], default=None,
+                   help="a bit at rest under a torque below the friction band: turns backwards, or stays at rest as the "
+                        "paper assumes, the instants reported (default: bit.backward_rotation of the config, 'allowed')")
     p.add_argument("--out", default="run.npz", help="output file; its name must end in .npz")
     p.add_argument("--plot", default=None, help="also draw the time traces and spectrograms to this image (format from the extension: .png, .pdf, .svg, ...)")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -336,7 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         cfg, sys_, every = _setup(args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
-                                  args.perturbation, False, args.on_bounce)
+                                  args.perturbation, False, args.on_bounce, args.backward_rotation)
     except (ConfigError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -359,12 +392,24 @@ def main(argv: list[str] | None = None) -> int:
         f"highest flight {1e3 * sm['max_flight_m']:.3f} mm), turning backwards {100 * sm['backward_fraction']:.2f}% "
         f"(lowest bit speed {sm['min_bit_rpm']:.1f} rpm), stuck {100 * sm['stuck_fraction']:.1f}%"
     )
+    print(
+        f"whole run: weight on bit {sm['min_wob'] / 1e3:.2f} to {sm['max_wob'] / 1e3:.2f} kN, bit speed "
+        f"{sm['min_bit_rpm']:.1f} to {sm['max_bit_rpm']:.1f} rpm, hole deepened {sm['drilled_m']:.3f} m"
+    )
+    if res.meta["backward_rotation"] == "hindered":
+        times = sm["backward_detected_times"]
+        print(
+            f"backward rotation hindered (the paper's assumption): detected {sm['backward_detections']} times, "
+            f"{100 * sm['backward_detected_fraction']:.2f}% of the time"
+            + (f", first at {times[0]:.2f} s" if times else "")
+        )
     if "onset_s" in m:  # fewer than two samples (a bounce right at the start): no metrics
         onset = m["onset_s"]
         print(
             f"second half: stick-slip index {m['stick_slip_index']:.3f} (max-min)/(2 mean) over 20 s windows, "
             f"stuck {100 * m['stuck_fraction']:.1f}% of the time, bit speed {rad_to_rpm(m['omega_min']):.1f}-{rad_to_rpm(m['omega_max']):.1f} rpm, "
-            f"dominant {m['dominant_frequency_hz']:.3f} Hz, ROP {m['rop_m_per_h']:.2f} m/h, "
+            f"dominant {m['dominant_frequency_hz']:.3f} Hz, ROP {m['rop_m_per_h']:.2f} m/h (hole bottom; bit's own "
+            f"advance {m['bit_advance_m_per_h']:.2f} m/h), "
             f"first stick {'none' if onset is None else f'{onset:.1f} s'}"
         )
     if args.plot and res.series["t"].size >= 4:

@@ -117,6 +117,16 @@ class DrillSystem:
         return float(self.scalars[ig.S_T])
 
     @property
+    def hole_depth(self) -> float:
+        """Depth of the hole bottom under the blades [m]: the mean depth of the rock surface."""
+        return float(self.scalars[ig.S_SURF_SUM] / self.surface.size)
+
+    def sync_hole_depth(self) -> None:
+        """Recompute the surface's sum (``S_SURF_SUM``, kept by the kernel cut by cut) after the
+        surface was written from outside the kernel."""
+        self.scalars[ig.S_SURF_SUM] = float(np.sum(self.surface))
+
+    @property
     def stopped(self) -> bool:
         """True once a run with ``numerics.on_bounce = "stop"`` has stopped at a lift-off."""
         return bool(self.scalars[ig.S_STATUS] > 0)
@@ -150,6 +160,7 @@ class DrillSystem:
         self.surface[ks % n] = u_b + (ks * self.dphi - phi_b) * slope
         sc[ig.S_SURF_K] = k
         sc[ig.S_SURF_PENDING] = u_b + (k * self.dphi - phi_b) * slope
+        self.sync_hole_depth()
         sc[ig.S_W], sc[ig.S_TOB], sc[ig.S_DOC] = wob, st.tob, st.depth_of_cut
         sc[ig.S_SP_OMEGA] = omega
         sc[ig.S_SP_HOOK] = st.hook_load

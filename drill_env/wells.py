@@ -365,7 +365,7 @@ def warmup_check(cfg: DrillConfig, rpm: float, wob_kn: float, perturbation: floa
     steps = max(a[ig.A_STEPS], 1.0)
     w = out[:, ig.C["bit_omega"]]
     f_dom = dominant_frequency(out[:, ig.C["t"]], w) if w.size > 2 else math.nan
-    rop = (a[ig.A_DEPTH1] - a[ig.A_DEPTH0]) / (steps * s.dt)
+    rop = (a[ig.A_HOLE1] - a[ig.A_HOLE0]) / (steps * s.dt)
     stuck = out[:, ig.C["stuck"]] > 0.5
     longest = run = 0
     for x in stuck:

@@ -1,12 +1,15 @@
 """The bit–rock law, regime by regime, against hand-computed numbers (docs/MODEL.md section 2)."""
 
 import math
+from pathlib import Path
 
 import pytest
 
 import numpy as np
 
-from drill_env.bit_rock import AXIAL_STICK, BACKWARD, BOUNCE, SLIP_DOWN, SLIP_UP, STICK, BitRockLaw, solve_bit, surface_ahead, sweep_surface
+from drill_env.bit_rock import (AXIAL_STICK, BACKWARD, BOUNCE, LIFTING, SLIP_DOWN, SLIP_UP, STICK, BitRockLaw, backward_detected,
+                                solve_bit, surface_ahead, sweep_surface)
+from drill_env.config import ConfigError
 
 
 @pytest.fixture(scope="module")
@@ -88,23 +91,98 @@ def test_stuck_bit_turns_backwards_below_minus_T_fs_with_friction_opposing(law):
     assert held[5] == STICK and held[1] == 0.0 and held[3] == pytest.approx(-0.9 * law.T_fs)
     edge = call(law, 0.0, -A_T * law.T_fs, d, stuck=True)
     assert edge[5] == STICK
-    # below -T_fs it turns backwards: no cutting, friction reversed and fully mobilised while the
-    # string pushes the bit down (V > 0): T = -T_fs, W = W_fs, Ω = Ω_f + dt/I T_fs
-    Vf, Wf = 0.02, -A_T * 1.5 * law.T_fs
+    # below -T_fs it turns backwards: no cutting, friction reversed. Pushed down harder than W_fs the
+    # bit is held axially (V = 0, W = W_r: it does not sink), the wear flats bear W_fs, T = -T_fs
+    Vf, Wf = A_U * 2.5 * law.W_fs, -A_T * 1.5 * law.T_fs
     V, Om, W, T, wf, reg = call(law, Vf, Wf, d, stuck=True)
-    assert reg == BACKWARD
-    assert wf == law.W_fs and W == law.W_fs
+    assert reg == BACKWARD and V == 0.0
+    assert wf == law.W_fs and W == pytest.approx(2.5 * law.W_fs)
     assert T == pytest.approx(-law.T_fs)
     assert Om == pytest.approx(Wf + A_T * law.T_fs) and Om < 0
-    assert V == pytest.approx(Vf - A_U * law.W_fs)
-    # the string lifts the bit (V < 0): the wear flats unload, nothing opposes the rotation
+    # the string lifts the bit (W_r < 0): it rises, no contact, nothing opposes the rotation
     V, Om, W, T, wf, reg = call(law, -0.01, Wf, d, stuck=True)
     assert reg == BACKWARD and W == 0.0 and T == 0.0 and Om == Wf and V == -0.01
-    # axially held in between: W_f takes the Filippov value, T = -½ a γ μ W_f
+    # pushed down with less than W_fs: held, the wear flats bear all of it, T = -½ a γ μ W_r
     Vf = A_U * 0.3 * law.W_fs
     V, Om, W, T, wf, reg = call(law, Vf, Wf, d, stuck=True)
-    assert reg == BACKWARD and V == 0.0 and wf == pytest.approx(0.3 * law.W_fs)
+    assert reg == BACKWARD and V == 0.0 and wf == pytest.approx(0.3 * law.W_fs) and W == pytest.approx(0.3 * law.W_fs)
     assert T == pytest.approx(-law.friction_arm * 0.3 * law.W_fs)
+
+
+def test_a_backward_turning_bit_pushed_down_never_moves_down(law):
+    """A bit that does not cut does not sink: backward, V = 0 whatever the push (V < 0 when lifted)."""
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        Vf = abs(rng.normal(0, 0.05))  # pushed down, from nothing to 50 W_fs
+        Wf = -A_T * law.T_fs * (1.0 + abs(rng.normal(0, 3)))
+        for stuck, backward in ((True, False), (False, True), (False, False)):
+            V, Om, W, T, wf, reg = call(law, Vf, Wf, abs(rng.normal(0, 1e-3)), stuck=stuck, backward=backward)
+            if reg == BACKWARD:
+                assert V == 0.0 and W == pytest.approx(Vf / A_U) and T >= -law.T_fs * (1 + 1e-12)
+
+
+def test_a_stuck_bit_pulled_up_rises_and_holds_torque_on_its_cutting_faces_only(law):
+    d = 1e-3
+    T_c = law.K_t * d
+    Vf = -0.01  # the string pulls the bit up: W_r < 0
+    # inside [0, T_c]: at rest torsionally, rising with W = 0
+    V, Om, W, T, wf, reg = call(law, Vf, A_T * 0.5 * T_c, d, stuck=True)
+    assert reg == LIFTING and V == Vf and Om == 0.0 and W == 0.0 and wf == 0.0 and T == pytest.approx(0.5 * T_c)
+    # above T_c (but inside the held band [-T_fs, T_c + T_fs]): the cutting faces alone cannot hold it,
+    # it turns forward, cutting (W = W_c, T = T_c)
+    V, Om, W, T, wf, reg = call(law, Vf, A_T * (T_c + 0.5 * law.T_fs), d, stuck=True)
+    assert reg == SLIP_UP and Om > 0 and W == pytest.approx(law.K_w * d) and T == pytest.approx(T_c)
+    # any negative torque turns it backwards, rising freely (no wear-flat load, no friction)
+    V, Om, W, T, wf, reg = call(law, Vf, -A_T * 0.1 * law.T_fs, d, stuck=True)
+    assert reg == BACKWARD and Om < 0 and W == 0.0 and T == 0.0 and V == Vf
+    # a forward-slipping bit the string lifts comes to rest: lifted, not held
+    V, Om, W, T, wf, reg = call(law, Vf, A_T * 0.5 * T_c, d)
+    assert reg == LIFTING and Om == 0.0 and W == 0.0
+    # a backward-turning lifted bit that comes to rest
+    V, Om, W, T, wf, reg = call(law, Vf, A_T * 0.5 * T_c, d, backward=True)
+    assert reg == LIFTING and Om == 0.0 and W == 0.0
+    # the instant the string pushes again it is held (V = 0, W = W_r >= 0)
+    V, Om, W, T, wf, reg = call(law, A_U * 100.0, A_T * 0.5 * T_c, d, stuck=True)
+    assert reg == STICK and V == 0.0 and W == pytest.approx(100.0)
+
+
+def test_weight_on_bit_is_never_tensile_and_torque_never_below_minus_T_fs(law, paper):
+    """Unilateral contact in every regime: W >= 0; and a lifted bit's torque only from its cutting faces."""
+    rng = np.random.default_rng(1)
+    hindered = BitRockLaw.from_config(paper.replace(**{"bit.backward_rotation": "hindered"}))
+    seen = set()
+    for lw in (law, hindered):
+        arr = lw.array()
+        for _ in range(4000):
+            Vf, Wf = rng.normal(0, 0.05), rng.normal(0, 5 * A_T * law.T_fs)
+            d = rng.normal(0.5e-3, 1e-3)
+            r = solve_bit(arr, Vf, Wf, A_U, A_T, d, bool(rng.random() < 0.5), bool(rng.random() < 0.3))
+            seen.add(r[5])
+            assert r[2] >= 0.0
+            if r[5] == LIFTING:
+                assert r[2] == 0.0 and r[0] == Vf < 0 and (lw is hindered or 0.0 <= r[3] <= law.K_t * d * (1 + 1e-12))
+            if lw is law:
+                assert r[3] >= -law.T_fs * (1 + 1e-12)
+    assert seen == {SLIP_DOWN, SLIP_UP, AXIAL_STICK, STICK, LIFTING, BACKWARD, BOUNCE}
+
+
+def test_hindered_backward_rotation_holds_the_bit_and_flags_the_paper_detection(paper):
+    hindered = BitRockLaw.from_config(paper.replace(**{"bit.backward_rotation": "hindered"}))
+    allowed = BitRockLaw.from_config(paper)
+    arr = hindered.array()
+    d, Wf = 1e-3, -A_T * 3.0 * hindered.T_fs
+    for Vf, regime in ((A_U * 2.0 * hindered.W_fs, STICK), (-0.01, LIFTING)):
+        for stuck in (True, False):
+            r = solve_bit(arr, Vf, Wf, A_U, A_T, d, stuck, False)
+            assert r[5] == regime and r[1] == 0.0 and r[3] == pytest.approx(-3.0 * hindered.T_fs)
+            assert backward_detected(arr, r[5], r[3])
+            # the allowed law turns the same bit backwards
+            assert solve_bit(allowed.array(), Vf, Wf, A_U, A_T, d, stuck, False)[5] == BACKWARD
+            assert not backward_detected(allowed.array(), regime, r[3])
+    # inside the band nothing is detected; a lifted bit is flagged below 0, a held one below -T_fs
+    assert not backward_detected(arr, STICK, -0.5 * hindered.T_fs)
+    assert backward_detected(arr, LIFTING, -1e-9) and not backward_detected(arr, LIFTING, 0.0)
+    assert not backward_detected(arr, SLIP_DOWN, -1e9)
 
 
 def test_backward_turning_bit_sticks_again_inside_the_band_or_keeps_turning(law):
@@ -140,21 +218,23 @@ def test_rock_surface_is_cut_forward_only_and_read_one_blade_back():
     surf = np.zeros(n_pts)
     # steady forward drilling: the blade at grid point k cuts k*dphi to depth k (mm); the look-up
     # one blade spacing later sees those depths (the blade's own pending cut is not yet read)
-    k, pend = 0.0, 0.0
+    k, pend, total = 0.0, 0.0, 0.0
     for step in range(1, 3 * n_pts + 1):
-        k, pend = sweep_surface(surf, dphi, k, pend, (step - 1) * dphi, step * dphi, step - 1.0, float(step))
+        k, pend, raised = sweep_surface(surf, dphi, k, pend, (step - 1) * dphi, step * dphi, step - 1.0, float(step))
+        total += raised
     assert k == 3 * n_pts and pend == 3 * n_pts
+    assert total == surf.sum()  # what the cuts report raising is what the grid gained (the hole-depth sum)
     phi = k * dphi + 0.25 * dphi
     assert surface_ahead(surf, dphi, blade, phi) == pytest.approx((2 * n_pts) + 0.25)
     # a bit above the surface cuts nothing
     before = surf.copy()
-    k2, pend2 = sweep_surface(surf, dphi, k, pend, k * dphi, (k + 3) * dphi, 0.0, 0.0)
+    k2, pend2, raised2 = sweep_surface(surf, dphi, k, pend, k * dphi, (k + 3) * dphi, 0.0, 0.0)
     assert np.array_equal(surf[[int(k + j) % n_pts for j in (1, 2)]], before[[int(k + j) % n_pts for j in (1, 2)]])
     assert surf[int(k) % n_pts] == pend  # the pending cut at k became final when the blade left its cell
     # backwards it cuts nothing either; leaving a cell backwards makes its pending cut final
     surf[:] = 0.0
-    k3, pend3 = sweep_surface(surf, dphi, 10.0, 5.0, 10.5 * dphi, 7.5 * dphi, 9.0, 9.0)
-    assert k3 == 7.0 and pend3 == -np.inf
+    k3, pend3, raised3 = sweep_surface(surf, dphi, 10.0, 5.0, 10.5 * dphi, 7.5 * dphi, 9.0, 9.0)
+    assert k3 == 7.0 and pend3 == -np.inf and raised3 == 5.0
     assert surf[10 % n_pts] == 5.0 and surf[9 % n_pts] == 0.0 and surf[8 % n_pts] == 0.0
 
 
@@ -163,19 +243,22 @@ def test_negative_depth_of_cut_is_bouncing(law):
     assert reg == BOUNCE and W == 0.0 and T == 0.0 and V == -0.02 and Om == 12.0
 
 
-def test_held_backward_axial_law_keeps_a_bit_pushed_down_from_sinking(paper):
-    held = BitRockLaw.from_config(paper.replace(**{"bit.backward_axial": "held"}))
-    filippov = BitRockLaw.from_config(paper)
-    d, Wf = 1e-3, -A_T * 1.5 * filippov.T_fs
-    Vf = A_U * 3.0 * filippov.W_fs  # the string pushes with 3 W_fs
-    sink = solve_bit(filippov.array(), Vf, Wf, A_U, A_T, d, True, False)
-    hold = solve_bit(held.array(), Vf, Wf, A_U, A_T, d, True, False)
-    assert sink[5] == hold[5] == BACKWARD
-    assert sink[0] > 0 and sink[2] == pytest.approx(filippov.W_fs)  # docs/MODEL.md: it sinks against W_fs
-    assert hold[0] == 0.0 and hold[2] == pytest.approx(3.0 * filippov.W_fs)  # the rock holds it
-    assert hold[3] == pytest.approx(-filippov.T_fs) and hold[1] == pytest.approx(sink[1])
-    # pulled up, both laws let it go (no contact force)
-    up = solve_bit(held.array(), -0.01, Wf, A_U, A_T, d, True, False)
-    assert up[5] == BACKWARD and up[0] == -0.01 and up[2] == 0.0
-    with pytest.raises(ValueError, match="backward_axial"):
-        BitRockLaw(0.1, 4, 1e-3, 1.0, 60e6, 0.6, 60e6, 0.6, backward_axial="stuck")
+def test_the_removed_backward_axial_key_is_refused_with_what_replaced_it(paper, tmp_path):
+    import yaml
+
+    from drill_env.config import load_config, make_config
+
+    pattern = r"bit\.backward_axial = 'held' was removed.*unilateral.*bit\.backward_rotation \(allowed \| hindered\)"
+    with pytest.raises(ConfigError, match=pattern):
+        paper.replace(**{"bit.backward_axial": "held"})
+    with pytest.raises(ConfigError, match=pattern):
+        make_config(bit={"backward_axial": "held"})
+    data = yaml.safe_load((Path(__file__).parents[1] / "configs" / "paper.yaml").read_text())
+    data["bit"]["backward_axial"] = "held"
+    (tmp_path / "old.yaml").write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=pattern):
+        load_config(tmp_path / "old.yaml")
+    with pytest.raises(ValueError, match="backward_rotation"):
+        BitRockLaw(0.1, 4, 1e-3, 1.0, 60e6, 0.6, 60e6, 0.6, backward_rotation="stuck")
+    with pytest.raises(ConfigError, match="backward_rotation"):
+        paper.replace(**{"bit.backward_rotation": "sometimes"})

@@ -66,17 +66,27 @@ def test_env_episode_matches_the_history_kernel_until_the_first_backward_rotatio
 
     import drill_env  # noqa: F401
 
+    from drill_env.envs import kernel as K
+
     env = gym.make("DrillString-v0")
     obs, _ = env.reset(seed=2)  # a warm-up in which the earlier kernel never needed backward rotation
     obs_ref, rew_ref = reference["env_seed2/obs"], reference["env_seed2/reward"]
     np.testing.assert_array_equal(obs[:18], obs_ref[0])
     assert obs[18] == 0.0  # the new entry: fraction of the interval off bottom
+    u = env.unwrapped
+    s, ep, es = u.system, u.physics.ep, u._es
+    # the ROP term is measured on the hole bottom now (the reference on the bit's position): the
+    # physics is bit for bit the same, so the old term is recomputed from the bit depth of this run
+    scale = ep[K.E_W_ROP] / (es[K.X_ROP_NOM] * ep[K.E_CDT])
     for i in range(3000):
+        bit0, hole0 = s.views.ua[-1], s.hole_depth
         obs, r, term, trunc, info = env.step([0.3 * np.sin(i / 50), -0.2])
         if info["backward_rotation"] or info["bounced"]:
             break
         np.testing.assert_array_equal(obs[:18], obs_ref[i + 1])
-        assert r == pytest.approx(rew_ref[i], rel=1e-12, abs=1e-12)
+        assert info["reward_rop"] == pytest.approx(scale * (s.hole_depth - hole0), rel=1e-9, abs=1e-12)
+        old_rop = scale * (s.views.ua[-1] - bit0)
+        assert r - info["reward_rop"] == pytest.approx(rew_ref[i] - old_rop, rel=1e-9, abs=1e-9)
     assert i > 100  # the episode ran a while before the first backward rotation
 
 

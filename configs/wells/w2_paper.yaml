@@ -29,7 +29,7 @@ bit:
   blades: 4                    # n [-]
   wear_flat_length: 1.2e-3     # total wear-flat length ℓ [m]
   gamma: 1.0                   # wear-flat orientation number γ [-]
-  backward_axial: filippov     # turning backwards: filippov (wear flats alone bear the bit; pushed harder it sinks) | held (the rock holds it)
+  backward_rotation: allowed   # a bit at rest under torque below -T_fs: allowed (turns backwards) | hindered (the paper: stays at rest, reported)
 rock:
   epsilon: 60.0e+6             # intrinsic specific energy ε [Pa]
   zeta: 0.6                    # cutting-force inclination ζ [-]

@@ -266,7 +266,7 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     nom = es[X_NOM_OM]
     if steps > 0.0:
         inv = 1.0 / steps
-        drilled = acc[ig.A_DEPTH1] - acc[ig.A_DEPTH0]
+        drilled = acc[ig.A_HOLE1] - acc[ig.A_HOLE0]
         span = steps * p[ig.P_DT]
         rop = M.rate_of_penetration(drilled, span)
         fl = (acc[ig.A_OMEGA_SQ] - 2.0 * nom * acc[ig.A_OMEGA_SUM]) * inv / (nom * nom) + 1.0
