@@ -230,9 +230,10 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     only the cutting faces engaged ahead hold its torque (band ``[0, T_c]``: ``LIFTING``). Forward
     slip follows Filippov's rule for the wear-flat force (:func:`_forward_slip`); backward rotation
     is held axially with the wear flats bearing ``min(W_r, W_fs)`` (:func:`_backward_slip`). With
-    ``law[6] = 1`` (``backward_rotation: hindered``, the paper's §2.3.3) a bit at rest never turns
-    backwards: it is held whatever the negative torque (:func:`backward_detected` flags the steps at
-    which the allowed law would have turned it). With ``d < 0`` the bit is off bottom: no contact.
+    ``law[6] = 1`` (``backward_rotation: hindered``, the paper's §2.3.3) a bit in contact never turns
+    backwards: at rest it is held whatever the negative torque (:func:`backward_detected` flags the
+    steps at which the allowed law would have turned it), and a bit that lands turning backwards
+    (in flight nothing stops it) is brought to rest at once. With ``d < 0`` the bit is off bottom: no contact.
 
     Returns ``(V, Ω, W, T, W_f, regime)``: end-of-step velocities, weight and torque on bit,
     wear-flat normal force and regime code.
@@ -252,7 +253,9 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     # upper end of the band a bit at rest holds: cutting faces plus wear flats, or the cutting faces
     # alone when the string lifts the bit (no load on the wear flats, no friction)
     upper = T_c + T_fs if W_r >= 0.0 else T_c
-    if stuck:
+    if stuck or (backward and hindered):
+        # at rest; with backward rotation hindered a bit that lands turning backwards (it may turn
+        # freely in flight) is stopped by the wear-flat friction the moment it touches
         if T_r <= upper:
             return _at_rest(Vf, Wf_, a_u, a_t, W_fs, arm, W_r, T_r, W_c, T_fs, hindered)
         return _forward_slip(Vf, Wf_, a_u, a_t, W_c, T_c, W_fs, arm, W_r)

@@ -179,6 +179,10 @@ def test_hindered_backward_rotation_holds_the_bit_and_flags_the_paper_detection(
             # the allowed law turns the same bit backwards
             assert solve_bit(allowed.array(), Vf, Wf, A_U, A_T, d, stuck, False)[5] == BACKWARD
             assert not backward_detected(allowed.array(), regime, r[3])
+    # a bit that lands turning backwards (after a flight) is stopped at once, held or lifted
+    for Vf, regime in ((A_U * 2.0 * hindered.W_fs, STICK), (-0.01, LIFTING)):
+        r = solve_bit(arr, Vf, -A_T * 0.5 * hindered.T_fs, A_U, A_T, d, False, True)
+        assert r[5] == regime and r[1] == 0.0
     # inside the band nothing is detected; a lifted bit is flagged below 0, a held one below -T_fs
     assert not backward_detected(arr, STICK, -0.5 * hindered.T_fs)
     assert backward_detected(arr, LIFTING, -1e-9) and not backward_detected(arr, LIFTING, 0.0)

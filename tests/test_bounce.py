@@ -12,7 +12,7 @@ import pytest
 from scipy.linalg import expm
 
 from drill_env import integrator as ig
-from drill_env.bit_rock import BACKWARD, BOUNCE, STICK, BitRockLaw
+from drill_env.bit_rock import BACKWARD, BOUNCE, LIFTING, STICK, BitRockLaw
 from drill_env.simulate import simulate
 from drill_env.system import DrillSystem
 
@@ -303,25 +303,173 @@ def test_env_drills_on_through_bounce_and_prices_it():
     env.step([0.0, 0.0])
 
 
+# ------------------------------------------------------------------------------------------
+# unilateral contact (docs/MODEL.md, "Unilateral contact")
+# ------------------------------------------------------------------------------------------
+def _stuck_lumped(paper, wob=15e3):
+    """The lumped model at rest: a stuck bit (Ω = V = 0) under a relaxed string, rig stopped."""
+    cfg = paper.replace(model="lumped", damping={"beta_axial": 0.0, "beta_torsional": 0.0})
+    s = DrillSystem(cfg)
+    st = s.reset_steady(wob, 2 * math.pi, 0.0)
+    v = s.views
+    v.wt[:] = 0.0
+    v.va[:] = 0.0
+    v.pt[0] = v.pt[1]
+    s.scalars[ig.S_STUCK] = 1.0
+    return s, st
+
+
+def test_a_stuck_bit_lifts_when_the_axial_reaction_crosses_zero_and_never_sees_tension(paper):
+    """Lumped model (a rigid BHA carrying the whole buoyed weight F, the hook load H acting on it),
+    bit stuck, hook load raised as a ramp H(t) = H_0 + r t. Held, the weight on bit is the reaction
+    W = F − H(t) (closed form); it reaches zero at t* = (F − H_0)/r = W_0/r, and from there the rock
+    cannot hold the bit down: it rises with W = 0 (the cutting faces holding its torque), then flies."""
+    s, st = _stuck_lumped(paper)
+    F = float(s.model.axial.force[0])
+    rate = 5e3  # N/s: W_0 = 15 kN is gone after 3 s
+    T = 4.0
+    n = int(round(T / s.dt))
+    out = np.zeros((n, ig.N_CHANNELS))
+    h1 = st.hook_load + rate * T
+    s.advance(n, 0.0, h1, omega_sp_start=0.0, hook_start=st.hook_load, out=out, out_every=1)
+    t, W, reg = out[:, ig.C["t"]], out[:, ig.C["wob"]], out[:, ig.C["regime"]]
+    hook = out[:, ig.C["hook_load"]]
+    assert W.min() >= 0.0 and np.all(out[:, ig.C["bit_omega"]] == 0.0)
+    t_star = 15e3 / rate
+    held = reg == STICK
+    np.testing.assert_allclose(W[held], F - hook[held], rtol=0, atol=1e-6 * F)
+    lift = int(np.flatnonzero(reg != STICK)[0])
+    assert abs(t[lift] - t_star) <= s.dt * 1.0001  # within one step of the closed form
+    assert np.all(held[:lift]) and reg[lift] == LIFTING
+    after = slice(lift, None)
+    assert np.all(W[after] == 0.0) and np.all(out[after, ig.C["bit_velocity"]] < 0.0)
+    # it rises under F − H < 0 alone: V(t) = −r (t − t*)² / (2 M) to the step's accuracy
+    M = float(s.model.axial.mass[0])
+    tt = t[after][100:]
+    np.testing.assert_allclose(out[after, ig.C["bit_velocity"]][100:], -rate * (tt - t_star) ** 2 / (2 * M), rtol=0.01)
+    assert (reg[after] == BOUNCE).any()  # and leaves the rock once the depth of cut is negative
+    assert np.all(np.isin(reg[after], (LIFTING, BOUNCE)))
+
+
+def test_a_backward_turning_bit_pushed_harder_than_W_fs_does_not_move_down(paper):
+    """Lumped model, stuck bit pushed down with 2 W_fs, rig turning back: while Ω < 0 the bit depth is
+    constant (V = 0, not merely small), the weight on bit is the full push and the friction is T_fs."""
+    law = BitRockLaw.from_config(paper)
+    s, st = _stuck_lumped(paper, wob=2.0 * law.W_fs)
+    n = int(round(2.0 / s.dt))
+    out = np.zeros((n, ig.N_CHANNELS))
+    s.advance(n, -1.0, st.hook_load, omega_sp_start=-1.0, out=out, out_every=1)
+    back = out[:, ig.C["regime"]] == BACKWARD
+    assert back.sum() > 100
+    depth = out[back, ig.C["bit_depth"]]
+    assert np.all(depth == depth[0])
+    assert np.all(out[back, ig.C["bit_velocity"]] == 0.0)
+    np.testing.assert_allclose(out[back, ig.C["wob"]], 2.0 * law.W_fs, rtol=1e-9)
+    np.testing.assert_allclose(out[back, ig.C["tob"]], -law.T_fs, rtol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def run_20kN_60rpm(paper):
+    return simulate(paper, wob_kn=20, rpm=60, duration=400)
+
+
+def test_20kN_60rpm_no_tension_no_sinking_no_runaway(paper, run_20kN_60rpm):
+    """The corner the drill-env 0.2 law ran away in (weight on bit −526 kN, bit speed ±7,500 rpm,
+    "ROP" 81 m/h against 11 m/h steady): with unilateral contact a violent but bounded bouncing."""
+    r = run_20kN_60rpm
+    law = BitRockLaw.from_config(paper)
+    assert r.wob.min() >= 0.0 and r.summary["min_wob"] >= 0.0
+    assert r.summary["backward_fraction"] > 0.01 and r.summary["off_bottom_fraction"] > 0.1  # it does turn back and bounce
+    assert -3 * 60 < r.summary["min_bit_rpm"] and r.summary["max_bit_rpm"] < 6 * 60  # within a few times the rig speed
+    m = r.metrics(t_from=200)
+    steady = r.meta["steady"]["rop_m_per_h"]
+    assert 0.8 * steady < m["rop_m_per_h"] < 2.0 * steady
+    # while the bit turns backwards on the rock (W > 0) the bit depth never grows (it does not sink)
+    back = (r.regime == BACKWARD) & (r.wob > 0)
+    assert back.sum() > 100
+    assert np.all(r.bit_velocity[back] == 0.0)
+    assert r.tob.min() >= -law.T_fs * (1 + 1e-12)
+
+
+def test_the_hole_depth_only_grows_and_measures_the_rop(run_20kN_60rpm):
+    r = run_20kN_60rpm
+    assert np.all(np.diff(r.hole_depth) >= 0.0)
+    # over the run the hole follows the bit on average (the bit lifts off and lands, the hole does not)
+    m = r.metrics(t_from=200)
+    assert m["rop_m_per_h"] == pytest.approx(m["bit_advance_m_per_h"], rel=0.05)
+    assert np.any(np.diff(r.bit_depth) < 0) and r.summary["drilled_m"] > 0
+
+
+def test_the_hole_depth_only_grows_in_a_random_action_env_run():
+    import gymnasium as gym
+
+    import drill_env  # noqa: F401
+
+    env = gym.make("DrillString-v0", wob_kn_range=(15.5, 16.5), drive="z_torque")
+    env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    s = env.unwrapped.system
+    last, lifted = s.hole_depth, 0.0
+    for _ in range(20_000):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 2))
+        assert s.hole_depth >= last and info["rop_m_per_h"] >= 0.0 and np.isfinite(r)
+        lifted += info["off_bottom_fraction"]
+        if s is env.unwrapped.system:
+            last = s.hole_depth
+        if term or trunc:
+            env.reset()
+            s = env.unwrapped.system
+            last = s.hole_depth
+    assert lifted > 0  # the run did bounce the bit
+
+
 @pytest.mark.slow
-def test_sinking_while_turning_backwards_and_the_held_alternative_at_20kN_60rpm(paper):
-    """docs/MODEL.md's backward rotation lets the wear flats alone bear the bit (W <= W_fs), so a bit
-    pushed harder sinks without cutting. At 20 kN / 60 rpm it sinks tens of centimetres while
-    turning backwards and the run runs away (measured: flights of metres, bit speeds beyond
-    10^4 rpm, the string wound up by tens of turns). With ``bit.backward_axial: held`` the rock holds
-    the bit as in torsional stick and the point is a bounded bouncing regime whose time off bottom
-    converges in the step (36 % at 2 and at 1 ms, flights of 4–5 cm, bit speed −300 to 450 rpm).
-    Its dominant frequency does not converge: the first and the third torsional modes carry
-    comparable power, the first dominates at 2 ms and the third at 1 ms (README)."""
-    r = simulate(paper, wob_kn=20, rpm=60, duration=60, sample_dt=0.002)
-    back = r.regime == BACKWARD
-    sunk = np.diff(r.bit_depth)[back[1:]].sum()
-    assert sunk > 0.1  # more than 10 cm drilled down without cutting
-    held = paper.replace(**{"bit.backward_axial": "held"})
-    off = {}
+def test_energy_balance_through_stick_and_liftoff_sequences(paper):
+    # 20 kN / 60 rpm: stick, lift-off of a stuck bit, flight, landing, backward rotation held on the
+    # rock, about 1000 lift-offs in 300 s. Measured residual: 3.1e-3 of the rig work at 2 ms, 1.4e-3 at
+    # 1 ms (9.8e-4 at 0.5 ms): as well as the bouncing test above (3.5e-3 at 2 ms) and first order in
+    # the step. It is 4 % of the damping loss at 2 ms (damping is a smaller share of the budget here:
+    # the bit does 93 % of the rig work); like every event of the scheme, each lift-off, landing and
+    # stop is placed within one step
+    res = {}
     for dt in (2e-3, 1e-3):
-        h = simulate(held, wob_kn=20, rpm=60, duration=400, dt=dt)
-        assert h.summary["max_flight_m"] < 0.1 and abs(h.summary["min_bit_rpm"]) < 500 and h.bit_rpm.max() < 500
-        off[dt] = h.summary["off_bottom_fraction"]
-    assert off[2e-3] > 0.3
-    assert abs(off[2e-3] / off[1e-3] - 1) < 0.05
+        r = simulate(paper, wob_kn=20, rpm=60, duration=300, dt=dt, track_energy=True)
+        assert r.summary["liftoffs"] > 500 and r.summary["backward_fraction"] > 0.01
+        e = r.energy
+        supplied = e["rig"] + e["hook"] + e["gravity_work"]
+        used = e["kinetic_change"] + e["strain_change"] + e["damping"] + e["bit"]
+        res[dt] = (supplied - used, e)
+    resid, e = res[2e-3]
+    assert abs(resid) < 3.5e-3 * e["rig"]  # the bouncing test's residual at 2 ms
+    assert abs(resid) < 0.05 * e["damping"]
+    assert abs(res[1e-3][0]) < 0.6 * abs(resid)
+
+
+@pytest.mark.slow
+def test_halving_the_step_at_20kN_60rpm_changes_time_off_bottom_and_frequency_by_less_than_5_percent(paper, run_20kN_60rpm):
+    a = run_20kN_60rpm.metrics(t_from=200)
+    b = simulate(paper, wob_kn=20, rpm=60, duration=400, dt=1e-3).metrics(t_from=200)
+    assert abs(a["off_bottom_fraction"] / b["off_bottom_fraction"] - 1) < 0.05
+    assert abs(a["dominant_frequency_hz"] / b["dominant_frequency_hz"] - 1) < 0.05
+    assert a["dominant_frequency_hz"] == pytest.approx(0.45, abs=0.01)  # the first torsional mode
+
+
+def test_hindered_backward_rotation_holds_the_bit_and_reports_the_detections(paper):
+    """backward_rotation: hindered (the paper's assumption): 12.5 kN / 60 rpm, where the allowed law
+    turns the bit backwards every cycle, the bit in contact never turns backwards and the instants
+    the paper would have detected are reported (series, summary)."""
+    allowed = simulate(paper, wob_kn=12.5, rpm=60, duration=200)
+    hindered = simulate(paper, wob_kn=12.5, rpm=60, duration=200, backward_rotation="hindered")
+    assert allowed.summary["backward_fraction"] > 0 and allowed.summary["backward_detections"] == 0
+    assert not allowed.backward_detected.any()
+    sm = hindered.summary
+    on_rock = hindered.off_bottom == 0
+    assert not (hindered.backward[on_rock]).any() and sm["backward_fraction"] == 0.0
+    assert sm["backward_detections"] > 0 and 0 < sm["backward_detected_fraction"] < 0.1
+    times = np.asarray(sm["backward_detected_times"])
+    assert times.size == min(sm["backward_detections"], 1000) and np.all(np.diff(times) > 0)
+    flagged = hindered.backward_detected > 0
+    assert np.all(hindered.stuck[flagged] == 1)
+    law = BitRockLaw.from_config(paper)
+    assert np.all(hindered.tob[flagged & (hindered.wob > 0)] < -law.T_fs)
+    assert hindered.meta["backward_rotation"] == "hindered"

@@ -168,20 +168,21 @@ def test_paper_case_mesh_convergence_of_range_and_frequency(paper):
     # 15 kN / 120 rpm: the stick phase is short (3 % of the time) and begins with a fast torque
     # dip at the bit (a BHA wave). The 48+10 mesh resolves the dip to -127 N m; from the 2x mesh on
     # it reaches below -T_fs = -252 N m and the bit turns backwards for a few ms per cycle (down to
-    # -0.38 rad/s), which the paper mesh never does. So the peak bit speed and the frequency are
-    # compared from the paper mesh on, and the whole bit-speed range (backward speeds included)
-    # between the 2x and 4x meshes. The stuck fraction is not mesh-converged (measured 0.0303,
-    # 0.0333, 0.0365 for 1x, 2x, 4x: it rises with each refinement, see the README); what is
-    # pinned is that it rises and stays within 3-4 % of the time.
+    # -0.03 rad/s, 0.007 % of the time), which the paper mesh never does. Peak bit speed, bit-speed
+    # range and frequency converge. The stuck fraction does not yet: measured 0.0304, 0.0291, 0.0279
+    # for 1x, 2x, 4x (it falls by 4 % per refinement; the same with backward rotation hindered:
+    # 0.0304, 0.0292, 0.0281, so it is the resolution of the dip, not the backward turns; drill-env
+    # 0.2 gave 0.0303, 0.0333, 0.0365, rising, while its bit sank on the fine meshes when it turned
+    # backwards). What is pinned is that it falls and stays within 2.7-3.1 % of the time.
     base = limit_cycle(paper.replace(**{"numerics.dt": 1e-3}), 15, 120)
     fine = limit_cycle(refined(paper, 2, 1e-3), 15, 120)
     finer = limit_cycle(refined(paper, 4, 5e-4), 15, 120)
-    assert abs(base["peak"] / fine["peak"] - 1) < 0.02
-    assert abs(base["freq"] / fine["freq"] - 1) < 0.02
-    assert abs(fine["range"] / finer["range"] - 1) < 0.02
-    assert abs(fine["freq"] / finer["freq"] - 1) < 0.02
-    assert base["stuck"] < fine["stuck"] < finer["stuck"]
-    assert 0.03 < base["stuck"] and finer["stuck"] < 0.04
+    assert abs(base["peak"] / fine["peak"] - 1) < 0.01
+    assert abs(base["freq"] / fine["freq"] - 1) < 0.01
+    assert abs(fine["range"] / finer["range"] - 1) < 0.01
+    assert abs(fine["freq"] / finer["freq"] - 1) < 0.01
+    assert base["stuck"] > fine["stuck"] > finer["stuck"]
+    assert finer["stuck"] > 0.027 and base["stuck"] < 0.031
 
 
 # ------------------------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from drill_env.fem import build_model, critical_time_step, steady_state
 from drill_env.system import DrillSystem
 from drill_env.units import rpm_to_rad
 from drill_env.wells import (BITS_FOR_COLLAR, COLLARS, COLLARS_FOR_PIPE, PIPES, REGIMES, RUNAWAY_ROP_RATIO, RUNAWAY_SPEED_RATIO,
-                             STALL_PERIODS, draw_well, torsional_frequencies, warmup_check, well_statistics)
+                             STALL_PERIODS, WarmupResult, draw_well, torsional_frequencies, warmup_check, well_statistics)
 
 ROOT = Path(__file__).resolve().parents[1]
 WELLS = sorted((ROOT / "configs" / "wells").glob("*.yaml"))
@@ -203,13 +203,20 @@ def test_generator_ranges_override_and_errors():
         draw_well(np.random.default_rng(0), pipes=("7 inch",))
 
 
-def test_runaway_operating_point_is_detected():
-    # the paper string at 20 kN / 60 rev/min under the backward law of the model (the bit sinks while
-    # it turns backwards, the string winds up): the warm-up sticks, but it is no operating point
+def test_runaway_and_stall_criteria():
+    # the paper string at 20 kN / 60 rev/min: with drill-env 0.2's backward law the bit sank while it
+    # turned backwards and the warm-up ran away ("ROP" 3-11x the steady one); with unilateral contact
+    # it is a bouncing regime with a bounded ROP and bit speed (measured: 1.33 and 3.05)
     cfg = load_config(ROOT / "configs" / "paper.yaml", top={"mode": "top_drive"})
     res = warmup_check(cfg, 60.0, 20.0, 0.75, stop_on_lift=False)
-    assert res.sticks and res.runaway
-    assert res.rop_ratio > RUNAWAY_ROP_RATIO or res.peak_speed_ratio > RUNAWAY_SPEED_RATIO
+    assert res.sticks and not res.runaway and res.off_bottom_fraction > 0.01
+    assert 1.0 < res.rop_ratio < RUNAWAY_ROP_RATIO and 1.5 < res.peak_speed_ratio < RUNAWAY_SPEED_RATIO
+    # the guards still reject what would be a runaway or a stall
+    base = dict(first_stick_s=10.0, lifted_before_stick=False, settle_stuck_fraction=0.1, off_bottom_fraction=0.0,
+                dominant_hz=0.4, simulated_s=40.0)
+    assert WarmupResult(**base, rop_ratio=RUNAWAY_ROP_RATIO * 1.01).runaway
+    assert WarmupResult(**base, peak_speed_ratio=RUNAWAY_SPEED_RATIO * 1.01).runaway
+    assert not WarmupResult(**base, rop_ratio=RUNAWAY_ROP_RATIO, peak_speed_ratio=RUNAWAY_SPEED_RATIO).runaway
     # the paper case itself is none: ROP and peak speed of first-mode stick-slip
     ok = warmup_check(cfg, 60.0, 15.0, 0.75)
     assert not ok.runaway and 0.8 < ok.rop_ratio < 1.3 and 1.5 < ok.peak_speed_ratio < 3.5
