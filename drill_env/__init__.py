@@ -6,7 +6,7 @@ _configure_numba_cache()  # before any kernel is compiled: a cache keyed on ever
 
 from .config import ConfigError, DrillConfig, default_config, load_config, make_config  # noqa: E402
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 from . import registration as _registration  # noqa: E402,F401  registers DrillString-v0 and DrillStringLumped-v0
 __all__ = ["ConfigError", "DrillConfig", "default_config", "load_config", "make_config", "__version__"]

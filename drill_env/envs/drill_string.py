@@ -198,6 +198,13 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
+    * v0 (drill-env 0.3): unilateral contact at the bit (the rock never pulls on the bit: a stuck bit
+      the string lifts rises, a bit turning backwards while pushed down is held instead of sinking;
+      docs/MODEL.md), and the rate of penetration (``info["rop_m_per_h"]``, ``info["mse_mpa"]`` and the
+      reward's ROP term) measured on the hole bottom, which only deepens, instead of the bit's
+      position. Episodes in which no stuck bit is pulled up and no bit turns backwards keep their
+      observations bit for bit; their ROP term now follows the cut rock (over an interval it may
+      differ from the bit's advance, on average it is the same).
     * v0 (drill-env 0.2, issue 10): the well-context block, entries {context_entries} ({context_entries_surface} with
       ``downhole=False``), after the others; ``info["well"]`` at reset. Every other entry, reward and
       trajectory is unchanged bit for bit; policies trained on earlier layouts are fed the entries

@@ -333,6 +333,8 @@ class DrillStringWellsEnv(DrillStringEnv):
     ``seed + i`` bit for bit.
 
     ## Version history
+    * v0 (drill-env 0.3): the contact law and ROP of ``DrillString-v0`` (its version history), so the
+      warm-ups, hence the operating points the generator accepts and the wells some seeds draw, differ.
     * v0 (drill-env 0.2): initial version; then the generator rejects runaway and stalled operating
       points (some seeds now draw other operating points or wells), and the options ``well_pool``,
       ``well_pool_seed`` and ``start_phases`` and the native batched env were added (these leave the
