@@ -165,7 +165,9 @@ ELEMENT_LENGTH = 20.0  # [m], the generator's target element length (the paper m
 WARMUP_HORIZON = 150.0  # [s], the env's default warmup_max: the first stick must come within it
 REGIMES = ("first_mode", "higher_mode", "bouncing")
 #: a warm-up is a runaway (rejected by the generator) above these: mean ROP / steady ROP, and
-#: |bit speed| / rig speed (first-mode stick-slip: 1.0-1.2 and 2-3; bouncing without runaway: 0.3-1.7 and up to 6.5)
+#: |bit speed| / rig speed (accepted wells, 200 draws: up to 1.45 and 7.1; first-mode stick-slip 1.0-1.2 and 2-3).
+#: With unilateral contact only the speed criterion still rejects (extreme stick-slip with backward
+#: spins, 0.7 % of the points tried); the ROP one guards against the sinking bit of drill-env 0.2
 RUNAWAY_ROP_RATIO = 2.0
 RUNAWAY_SPEED_RATIO = 8.0
 #: a warm-up stalls (rejected) when one stick lasts longer than this many first-mode periods 1/f_1
@@ -317,9 +319,9 @@ class WarmupResult:
 
     @property
     def runaway(self) -> bool:
-        """The bit sinks while it turns backwards and the string winds up (the regime of docs/WELLS.md,
-        "Runaway"): the mean ROP over the settle window above :data:`RUNAWAY_ROP_RATIO` × the steady ROP,
-        or a bit speed above :data:`RUNAWAY_SPEED_RATIO` × the set-point."""
+        """A warm-up no operating point should have (docs/WELLS.md, "runaway"): the mean ROP over the
+        settle window above :data:`RUNAWAY_ROP_RATIO` × the steady ROP, or a bit speed above
+        :data:`RUNAWAY_SPEED_RATIO` × the set-point."""
         return self.rop_ratio > RUNAWAY_ROP_RATIO or self.peak_speed_ratio > RUNAWAY_SPEED_RATIO
 
     @property
@@ -492,7 +494,7 @@ def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **
     bounces), the others at ``wob_factor`` × W_fs; the rig speed from ``rpm``. An operating point is
     kept if :func:`warmup_check` (top drive, stiff PI, a perturbation ``κ Ω_0/ω_1`` with κ from
     ``perturbation``) sticks within ``horizon_s`` and sticks again in the settle window and is not
-    a runaway (:attr:`WarmupResult.runaway`: the bit sinking while it turns backwards) nor a stall
+    a runaway (:attr:`WarmupResult.runaway`: an ROP or a bit speed far above the set-points') nor a stall
     (one stick longer than :data:`STALL_PERIODS` first-mode periods); a
     first-mode draw must not lift off before it sticks (the env's warm-up redraws those). A well
     with no such point is redrawn.

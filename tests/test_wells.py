@@ -152,7 +152,7 @@ def _check_well(w, simulate_stick: bool) -> None:
     st = steady_state(build_model(cfg), w.wob_kn * 1e3, rpm_to_rad(w.rpm))
     assert st.depth_of_cut > 0 and st.tob > 0 and st.hook_load > 0
     assert d["first_stick_s"] is not None and d["first_stick_s"] <= 150.0 + 1e-9 and d["stuck_fraction"] > 0
-    # neither a runaway (the bit sinking while it turns backwards) nor a stall
+    # neither a runaway (ROP or bit speed far above the set-points) nor a stall
     assert d["rop_ratio"] <= RUNAWAY_ROP_RATIO and d["peak_speed_ratio"] <= RUNAWAY_SPEED_RATIO
     if simulate_stick:  # an independent re-run of the warm-up at the well's operating point
         res = warmup_check(cfg, w.rpm, w.wob_kn, w.perturbation, stop_on_lift=not d["high_weight"])
