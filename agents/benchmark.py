@@ -32,12 +32,17 @@ group                     env                     options
 The mistuned strings scale every section's length (and its element count) by 1.3 or 0.7
 (:func:`scaled_config`); trained models are not tuned, so they run the simulated env as is.
 
-Leaderboard: in every group the policies are ranked by ``return_scaled`` (the return counted per
-0.01 s interval, equal to ``return`` at the default control interval, so that models acting every
-0.1 s compare), higher first, ties (within 1e-9 relative) broken by the lower stick-slip index; a
-missing value ranks last. Policies are ordered by their mean rank over the groups (ties: by the
-mean return normalised per group, then by name). The figure is a heatmap policies × groups of the
-rank, coloured by the return normalised per group ((R − min)/(max − min)), with the mean rank.
+Leaderboard (:func:`leaderboard`; the statistics are :mod:`agents.evaluation.stats`): in every
+group each policy's ``return`` (counted per 0.01 s, so policies acting every 0.1 s compare) is
+normalised per episode, 0 = the constant set-points' interquartile mean (IQM) in that group, 1 = the
+best classical controller's. The policies are ordered by the IQM of their normalised returns pooled
+over every episode of every group, with a 95 % stratified bootstrap interval (the groups resampled
+separately); a policy whose interval overlaps that of the first policy of its tier shares its rank
+(``=k``: a tie). Beside it, the probability of improvement over the best classical controller of
+each group (Mann–Whitney on the paired episodes, averaged over the groups) and, per group, the rank
+by the IQM return (ties by the lower stick-slip severity). The figure is a heatmap policies × groups
+of the rank, coloured by the normalised IQM return, with the aggregate; ``--profile`` draws the
+performance profiles (the fraction of episodes whose normalised return exceeds τ).
 """
 
 from __future__ import annotations
@@ -47,16 +52,17 @@ import dataclasses
 import json
 import math
 import sys
-import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .evaluate import DEFAULT_SETTLE, SCENARIO_KEYS, Entry, Evaluation, _jsonable, controller_entry, evaluate, model_entry
+from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, controller_entry, env_options, evaluate, jsonable, model_entry,
+                       resolve_controllers)
+from .evaluation import stats
 
-__all__ = ["goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["aggregate", "aggregate_json", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -137,14 +143,13 @@ def _tune_kwargs(g: Group) -> dict | None:
 
 
 def controller_names(spec: str, groups: Sequence[Group]) -> list[str]:
-    from .controllers import CONTROLLERS
+    """The controllers of ``--controllers`` (:func:`agents.evaluation.policies.resolve_controllers`),
+    checked against every group's env options."""
+    from drill_env.envs.config import make_env_config
 
-    names = [c.strip() for c in spec.split(",") if c.strip()]
-    if names == ["all"]:
-        return list(CONTROLLERS)
-    unknown = [c for c in names if c not in CONTROLLERS]
-    if unknown:
-        raise ValueError(f"unknown controller(s) {', '.join(map(repr, unknown))} (available: {', '.join(CONTROLLERS)}, or all)")
+    names = resolve_controllers(spec)
+    for g in groups:
+        resolve_controllers(names, make_env_config(**env_options(g.env_kwargs)))
     return names
 
 
@@ -227,12 +232,7 @@ def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
     episodes = {n: ev.episodes[n] for ev in evs for n in ev.names}
     traces = {n: ev.traces[n] for ev in evs for n in ev.names if n in ev.traces}
     info = {n: ev.info[n] for ev in evs for n in ev.names}
-    ref = episodes[names[0]]
-    for nm in names[1:]:  # the pairing check of agents.evaluate.evaluate
-        for a, b in zip(ref, episodes[nm]):
-            if any(abs(a.get(k, 0.0) - b.get(k, 0.0)) > 1e-12 for k in SCENARIO_KEYS):
-                warnings.warn(f"episodes of {nm!r} and {names[0]!r} with seed {a['seed']} drew different scenarios", stacklevel=2)
-                break
+    check_pairing(episodes)
     base = "constant" if "constant" in names else (names[0] if len(names) > 1 else None)
     return Evaluation(names, list(evs[0].seeds), episodes, traces, info, settle, base)
 
@@ -275,8 +275,9 @@ def run_suite(groups: Sequence[Group], controllers: Sequence[str], models: Seque
 
 
 # ---------------------------------------------------------------------------------------- leaderboard
-RANK_METRIC = "return_scaled"
-TIE_METRIC = "stick_slip_index"
+RANK_METRIC = "return"  # per 0.01 s of drilling
+TIE_METRIC = "stick_slip_severity"
+BASELINE = "constant"  # the 0 of the normalised return
 
 
 def _finite(x: Any) -> float:
@@ -287,11 +288,22 @@ def _finite(x: Any) -> float:
     return v if math.isfinite(v) else float("nan")
 
 
+def _point(pol: Mapping[str, Any], metric: str) -> float:
+    """A policy's IQM of ``metric`` in a group (its mean in a summary from before the IQM was kept)."""
+    return _finite(pol.get(f"{metric}_iqm", pol.get(metric)))
+
+
+def _episodes(pol: Mapping[str, Any], metric: str) -> np.ndarray:
+    """A policy's per-episode values of ``metric`` in a group (its one summary value in an old summary)."""
+    per = (pol.get("per_episode") or {}).get(metric)
+    return np.array([_finite(v) for v in per], float) if per is not None else np.array([_point(pol, metric)], float)
+
+
 def group_ranks(summary: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
-    """Rank (1 = best) of each policy in one group: higher ``return_scaled`` first, ties (1e-9
-    relative) by the lower stick-slip index; a missing value ranks last. Equal on both: equal rank."""
+    """Rank (1 = best) of each policy in one group: higher IQM return first, ties (1e-9 relative) by
+    the lower IQM severity; a missing value ranks last. Equal on both: equal rank."""
     def key(nm):
-        r, s = _finite(summary[nm].get(RANK_METRIC)), _finite(summary[nm].get(TIE_METRIC))
+        r, s = _point(summary[nm], RANK_METRIC), _point(summary[nm], TIE_METRIC)
         return (math.isnan(r), -r if not math.isnan(r) else 0.0, math.isnan(s), s if not math.isnan(s) else 0.0)
 
     order = sorted(summary, key=key)
@@ -309,33 +321,72 @@ def group_ranks(summary: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
     return ranks
 
 
-def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[dict[str, Any]]:
-    """Policies by mean rank over the groups (``groups``: ``{group: Evaluation.summary()}``)."""
+def best_classical(pols: Mapping[str, Mapping[str, Any]]) -> str | None:
+    """The classical controller (``kind == "controller"``) with the highest IQM return in a group."""
+    ctrl = [n for n, p in pols.items() if p.get("kind") == "controller" and not math.isnan(_point(p, RANK_METRIC))]
+    return max(ctrl, key=lambda n: _point(pols[n], RANK_METRIC)) if ctrl else None
+
+
+def normalisation(pols: Mapping[str, Mapping[str, Any]]) -> tuple[float, float]:
+    """``(lo, hi)`` of a group's normalised return: the IQM return of the constant set-points and of
+    the best classical controller (``nan`` when the group lacks either)."""
+    best = best_classical(pols)
+    lo = _point(pols[BASELINE], RANK_METRIC) if BASELINE in pols else math.nan
+    hi = _point(pols[best], RANK_METRIC) if best is not None else math.nan
+    return lo, hi
+
+
+def aggregate(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> dict[str, dict[str, Any]]:
+    """Per policy: the IQM of its normalised returns over every episode of every group with its
+    stratified bootstrap interval, the probability that it improves on each group's best classical
+    controller (with its interval), and its tier (``rank``, ``tied``)."""
     policies: list[str] = []
-    for s in groups.values():
-        policies += [p for p in s if p not in policies]
-    ranks = {g: group_ranks(s) for g, s in groups.items()}
-    norm: dict[str, dict[str, float]] = {}
-    for g, s in groups.items():
-        vals = {p: _finite(s[p].get(RANK_METRIC)) for p in s}
-        fin = [v for v in vals.values() if not math.isnan(v)]
-        lo, hi = (min(fin), max(fin)) if fin else (0.0, 0.0)
-        norm[g] = {p: (float("nan") if math.isnan(v) else (1.0 if hi == lo else (v - lo) / (hi - lo))) for p, v in vals.items()}
-    rows = []
+    for pols in groups.values():
+        policies += [p for p in pols if p not in policies]
+    scales = {g: normalisation(pols) for g, pols in groups.items()}
+    best = {g: best_classical(pols) for g, pols in groups.items()}
+    out: dict[str, dict[str, Any]] = {}
     for p in policies:
+        norm = {g: stats.normalise(_episodes(pols[p], RANK_METRIC), *scales[g]) for g, pols in groups.items() if p in pols}
+        agg = stats.aggregate_iqm(norm)
+        x = {g: _episodes(pols[p], RANK_METRIC) for g, pols in groups.items() if p in pols and best[g] is not None}
+        y = {g: _episodes(groups[g][best[g]], RANK_METRIC) for g in x}
+        poi = stats.probability_of_improvement(x, y)
+        out[p] = {"iqm": agg["iqm"], "ci95": agg["ci95"], "groups": agg["groups"], "prob_improvement": poi["p"],
+                  "prob_improvement_ci95": poi["ci95"]}
+    tier = stats.tiers({p: out[p]["iqm"] for p in out}, {p: out[p]["ci95"] for p in out})
+    for p in out:
+        out[p].update(tier[p])
+    return out
+
+
+def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[dict[str, Any]]:
+    """The policies by their aggregate (:func:`aggregate`; ``groups``: ``{group: Evaluation.summary()}``),
+    each with its per-group ranks and normalised IQM returns and, for reference, its mean rank."""
+    agg = aggregate(groups)
+    ranks = {g: group_ranks(s) for g, s in groups.items()}
+    scales = {g: normalisation(s) for g, s in groups.items()}
+    rows = []
+    for p, a in agg.items():
         rk = {g: ranks[g][p] for g in groups if p in ranks[g]}
-        nr = [norm[g][p] for g in groups if p in norm[g] and not math.isnan(norm[g][p])]
-        rows.append({"policy": p, "mean_rank": float(np.mean(list(rk.values()))) if rk else float("nan"), "ranks": rk,
-                     "mean_normalised_return": float(np.mean(nr)) if nr else float("nan"),
-                     "normalised_return": {g: norm[g][p] for g in groups if p in norm[g]}})
-    rows.sort(key=lambda r: (r["mean_rank"], -np.nan_to_num(r["mean_normalised_return"], nan=-np.inf), r["policy"]))
+        norm = {g: float(stats.normalise(np.array([_point(s[p], RANK_METRIC)]), *scales[g])[0]) for g, s in groups.items() if p in s}
+        rows.append({"policy": p, **a, "ranks": rk, "normalised_return": norm,
+                     "mean_rank": float(np.mean(list(rk.values()))) if rk else float("nan")})
+    rows.sort(key=lambda r: (r["rank"], -np.nan_to_num(r["iqm"], nan=-np.inf), r["policy"]))
     for i, r in enumerate(rows):
         r["position"] = i + 1
     return rows
 
 
-#: the goal a trained agent is held to in every group: a return at least the best classical
-#: controller's, and a stick-slip index within this of the best classical one's
+def aggregate_json(board: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """The JSON's top-level ``aggregate``: ``{policy: {iqm, ci95, prob_improvement, prob_improvement_ci95, rank, tied}}``."""
+    keys = ("iqm", "ci95", "prob_improvement", "prob_improvement_ci95", "rank", "tied")
+    return {r["policy"]: {k: r[k] for k in keys} for r in board}
+
+
+#: the goal a trained agent is held to in every group: an IQM return at least the best classical
+#: controller's (or tied with it: their intervals overlap), and a stick-slip severity within this of
+#: the best classical one's
 GOAL_INDEX_MARGIN = 0.05
 
 
@@ -345,9 +396,10 @@ def _finite_or(x: Any, missing: float) -> float:
 
 
 def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: str) -> list[dict[str, Any]]:
-    """Per group: ``policy``'s return (per 0.01 s) and stick-slip index against the best classical
-    controller's (``kind == "controller"`` among the group's policies), and whether it meets the goal
-    (return ≥ the best return, index ≤ the best index + :data:`GOAL_INDEX_MARGIN`)."""
+    """Per group: ``policy``'s IQM return (per 0.01 s) and stick-slip severity against the best
+    classical controller's (``kind == "controller"`` among the group's policies), and whether it
+    meets the goal (return ≥ the best return or their 95 % intervals overlap, severity ≤ the best
+    severity + :data:`GOAL_INDEX_MARGIN`)."""
     rows = []
     for g, pols in groups.items():
         if policy not in pols:
@@ -355,23 +407,29 @@ def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: st
         ctrl = {n: p for n, p in pols.items() if p.get("kind") == "controller"}
         if not ctrl:
             raise ValueError(f"group {g!r} has no classical controller to compare {policy!r} with")
-        br = max(ctrl, key=lambda n: _finite_or(ctrl[n].get(RANK_METRIC), -math.inf))
-        bi = min(ctrl, key=lambda n: _finite_or(ctrl[n].get(TIE_METRIC), math.inf))
-        r, i = _finite(pols[policy].get(RANK_METRIC)), _finite(pols[policy].get(TIE_METRIC))
-        r0, i0 = _finite(ctrl[br].get(RANK_METRIC)), _finite(ctrl[bi].get(TIE_METRIC))
+        br = max(ctrl, key=lambda n: _finite_or(_point(ctrl[n], RANK_METRIC), -math.inf))
+        bi = min(ctrl, key=lambda n: _finite_or(_point(ctrl[n], TIE_METRIC), math.inf))
+        r, i = _point(pols[policy], RANK_METRIC), _point(pols[policy], TIE_METRIC)
+        r0, i0 = _point(ctrl[br], RANK_METRIC), _point(ctrl[bi], TIE_METRIC)
+        hi = _finite((pols[policy].get(f"{RANK_METRIC}_iqm_ci95") or [math.nan, math.nan])[1])
+        lo0 = _finite((ctrl[br].get(f"{RANK_METRIC}_iqm_ci95") or [math.nan, math.nan])[0])
+        tied = bool(not math.isnan(hi) and not math.isnan(lo0) and hi >= lo0)
         rows.append({"group": g, "return": r, "best_return": r0, "best_return_by": br, "index": i, "best_index": i0,
-                     "best_index_by": bi, "return_ok": bool(r >= r0), "index_ok": bool(i <= i0 + GOAL_INDEX_MARGIN)})
+                     "best_index_by": bi, "return_ok": bool(r >= r0 or tied), "return_tied": bool(tied and r < r0),
+                     "index_ok": bool(i <= i0 + GOAL_INDEX_MARGIN)})
     return rows
 
 
 def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool = False) -> str:
-    head = ["group", "return", "best classical return", "index", f"best classical index (+{GOAL_INDEX_MARGIN:g})", "goal"]
-    body = [[r["group"], f"{r['return']:.0f}", f"{r['best_return']:.0f} ({r['best_return_by']})", f"{r['index']:.3f}",
+    head = ["group", "return (IQM)", "best classical return", "severity (IQM)", f"best classical severity (+{GOAL_INDEX_MARGIN:g})", "goal"]
+    body = [[r["group"], f"{r['return']:.0f}" + (" (tied)" if r.get("return_tied") else ""),
+             f"{r['best_return']:.0f} ({r['best_return_by']})", f"{r['index']:.3f}",
              f"{r['best_index']:.3f} ({r['best_index_by']})",
              "met" if r["return_ok"] and r["index_ok"] else ("return only" if r["return_ok"] else ("index only" if r["index_ok"] else "no"))]
             for r in rows]
     met = sum(r["return_ok"] and r["index_ok"] for r in rows)
-    title = f"goal of {policy}: met in {met} of {len(rows)} groups (return >= best classical, index <= best classical + {GOAL_INDEX_MARGIN:g})"
+    title = (f"goal of {policy}: met in {met} of {len(rows)} groups (IQM return >= best classical or tied by the 95 % intervals, "
+             f"severity <= best classical + {GOAL_INDEX_MARGIN:g})")
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
     else:
@@ -381,10 +439,18 @@ def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool =
     return title + "\n\n" + "\n".join(lines)
 
 
+def _ci(v: float, ci: Sequence[float], digits: int = 2) -> str:
+    if not math.isfinite(v):
+        return "n/a"
+    lo, hi = ci
+    return f"{v:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]" if math.isfinite(lo) and math.isfinite(hi) else f"{v:.{digits}f}"
+
+
 def format_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[str], markdown: bool = False) -> str:
-    head = ["#", "policy", "mean rank", *group_names, "mean norm. return"]
-    rows = [[str(r["position"]), r["policy"], f"{r['mean_rank']:.2f}", *[str(r["ranks"].get(g, "-")) for g in group_names],
-             f"{r['mean_normalised_return']:.2f}"] for r in board]
+    head = ["#", "policy", "normalised return, IQM [95 %]", "P(> best classical)", *group_names, "mean rank"]
+    rows = [[("=" if r["tied"] else "") + str(r["rank"]), r["policy"], _ci(r["iqm"], r["ci95"]),
+             _ci(r["prob_improvement"], r["prob_improvement_ci95"]), *[str(r["ranks"].get(g, "-")) for g in group_names],
+             f"{r['mean_rank']:.2f}"] for r in board]
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
         lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -395,8 +461,14 @@ def format_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence
     return "\n".join(lines)
 
 
+LEADERBOARD_NOTE = ("ordered by the interquartile mean of the return normalised per group (0 = constant set-points, 1 = the "
+                    "group's best classical controller) over every episode of every group, 95 % stratified bootstrap interval; "
+                    "=k: tied (intervals overlap); P(> best classical): probability of improvement over each group's best "
+                    "classical controller; per group: rank by IQM return (per 0.01 s), ties by severity")
+
+
 def plot_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[str], path: str | Path, title: str = "") -> None:
-    """Heatmap policies × groups: colour = return normalised per group, text = rank; mean rank column."""
+    """Heatmap policies × groups: colour = IQM return normalised per group, text = rank; the aggregate column."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -405,22 +477,51 @@ def plot_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[s
     pols = [r["policy"] for r in board]
     z = np.array([[r["normalised_return"].get(g, np.nan) for g in group_names] for r in board], float)
     fig, ax = plt.subplots(figsize=(1.0 * len(group_names) + 4.5, 0.5 * len(pols) + 2.0))
-    im = ax.imshow(np.ma.masked_invalid(z), cmap="viridis", vmin=0, vmax=1, aspect="auto")
+    im = ax.imshow(np.ma.masked_invalid(np.clip(z, -1, 1.5)), cmap="viridis", vmin=-1, vmax=1.5, aspect="auto")
     for i, r in enumerate(board):
         for j, g in enumerate(group_names):
             rk = r["ranks"].get(g)
             if rk is not None:
                 ax.text(j, i, str(rk), ha="center", va="center", fontsize=9, color="w" if (np.isnan(z[i, j]) or z[i, j] < 0.6) else "k")
-        ax.text(len(group_names) - 0.3, i, f"{r['mean_rank']:.2f}", ha="left", va="center", fontsize=9, fontweight="bold")
-    ax.text(len(group_names) - 0.3, -0.8, "mean rank", ha="left", va="center", fontsize=9)
+        ax.text(len(group_names) - 0.3, i, f"{r['iqm']:.2f}" + (" =" if r["tied"] else ""), ha="left", va="center", fontsize=9,
+                fontweight="bold")
+    ax.text(len(group_names) - 0.3, -0.8, "aggregate", ha="left", va="center", fontsize=9)
     ax.set_xticks(range(len(group_names)))
     ax.set_xticklabels(group_names, rotation=35, ha="right", fontsize=9)
     ax.set_yticks(range(len(pols)))
-    ax.set_yticklabels([f"{r['position']}. {p}" for r, p in zip(board, pols)], fontsize=9)
+    ax.set_yticklabels([f"{'=' if r['tied'] else ''}{r['rank']}. {p}" for r, p in zip(board, pols)], fontsize=9)
     ax.set_xlim(-0.5, len(group_names) + 0.9)
     cb = fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02)
-    cb.set_label("return, normalised per group (1 = best)", fontsize=8)
-    ax.set_title(title or "benchmark: rank per group (text; by return, ties by stick-slip index), ordered by mean rank", fontsize=9)
+    cb.set_label("IQM return, normalised per group (0 = constant set-points, 1 = best classical)", fontsize=8)
+    ax.set_title(title or "benchmark: rank per group (text; by IQM return), ordered by the aggregate normalised return "
+                          "(=: tied by the 95 % intervals)", fontsize=9)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_profiles(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], board: Sequence[Mapping[str, Any]], path: str | Path) -> None:
+    """Performance profiles: for each policy, the fraction of its episodes (every group) whose
+    normalised return exceeds τ, against τ (0 = constant set-points, 1 = the group's best classical)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    taus = np.linspace(-1.0, 2.0, 301)
+    fig, ax = plt.subplots(figsize=(8, 5))
+    scales = {g: normalisation(pols) for g, pols in groups.items()}
+    for i, r in enumerate(board):
+        p = r["policy"]
+        sc = np.concatenate([stats.normalise(_episodes(pols[p], RANK_METRIC), *scales[g]) for g, pols in groups.items() if p in pols])
+        ax.plot(taus, stats.performance_profile(sc, taus), lw=1.4 if i < 5 else 0.8, ls="-" if i < 10 else "--",
+                label=f"{'=' if r['tied'] else ''}{r['rank']}. {p}")
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.axvline(1.0, color="0.6", lw=0.8)
+    ax.set_xlabel("normalised return τ (0 = constant set-points, 1 = the group's best classical controller)")
+    ax.set_ylabel("fraction of episodes with normalised return > τ")
+    ax.set_title("performance profiles over every episode of every group", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower left", ncol=1 if len(board) < 9 else 2)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -433,8 +534,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m agents.benchmark", formatter_class=type("_Formatter", (HelpFormatter, argparse.RawDescriptionHelpFormatter), {}),
         description="Run the benchmark suite: every policy on fixed groups of paired scenarios (agents.evaluate's metrics "
-                    "with 95 % intervals per group) and a leaderboard by the mean rank over the groups (rank by return, ties "
-                    "by stick-slip index).",
+                    "with 95 % intervals per group) and a leaderboard by the interquartile mean of the return normalised per "
+                    "group (0 = constant set-points, 1 = the best classical controller), with 95 % bootstrap intervals and ties "
+                    "where they overlap.",
         epilog="groups of the standard suite (episode i of a group: its base seed + seed offset + i):\n" + "\n".join(lines),
     )
     p.add_argument("--suite", default="standard", choices=sorted(SUITES), help="the suite (tiny: paper and latency only)")
@@ -450,6 +552,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {groups: {group: {policy: {...}}}, leaderboard, suite}")
     p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
     p.add_argument("--plot", default=None, metavar="OUT.png", help="heatmap of the ranks, policies x groups")
+    p.add_argument("--profile", default=None, metavar="OUT.png",
+                   help="performance profiles: the fraction of each policy's episodes whose normalised return exceeds tau")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--goal", action="append", default=[], metavar="POLICY",
                    help="print, per group, whether POLICY (a name on the leaderboard, e.g. a model's) meets the goal: return at "
@@ -458,6 +562,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run nothing: combine earlier --json outputs (runs of other --groups, or of other policies on the "
                         "same groups, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
     return p
+
+
+def _upgrade(pol: dict[str, Any]) -> None:
+    """A policy summary of drill-env 0.3.0 or earlier, in today's terms: its ``return_scaled`` (per
+    0.01 s) becomes ``return`` (the raw sum ``return_raw``); it has no per-episode values, so its
+    intervals are unknown and the aggregate uses its mean."""
+    if "return_scaled" in pol:
+        pol["return_raw"] = pol.get("return")
+        pol["return"] = pol.pop("return_scaled")
+        pol["return_ci95"] = pol.pop("return_scaled_ci95", [math.nan, math.nan])
 
 
 def _combine(paths: Sequence[str]) -> dict[str, Any]:
@@ -475,6 +589,9 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
         if suite is not None and (st["episodes"], st["seed_offset"]) != (suite["episodes"], suite["seed_offset"]):
             raise ValueError(f"--from-json {path}: {st['episodes']} episodes from seed offset {st['seed_offset']}, the others "
                              f"{suite['episodes']} from {suite['seed_offset']}: not the same episodes")
+        for pols in g.values():
+            for pol in pols.values():
+                _upgrade(pol)
         for name, pols in g.items():
             if name not in groups:
                 groups[name] = dict(pols)
@@ -492,7 +609,7 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
     every = set.union(*pols.values()) if pols else set()
     short = {n: sorted(every - p) for n, p in pols.items() if p != every}
     if short:
-        raise ValueError("--from-json: the groups do not hold the same policies (a mean rank needs every policy in every "
+        raise ValueError("--from-json: the groups do not hold the same policies (the aggregate needs every policy in every "
                          "group): " + "; ".join(f"{n} lacks {', '.join(m)}" for n, m in short.items()))
     order = [n for n in GROUP_NAMES if n in groups] + [n for n in groups if n not in GROUP_NAMES]
     assert suite is not None
@@ -513,15 +630,21 @@ def _print_goals(p: argparse.ArgumentParser, groups: Mapping[str, Any], policies
     return {"goal": out} if out else {}
 
 
-def main(argv: Iterable[str] | None = None) -> int:
+def _output_problem(a: argparse.Namespace) -> str | None:
     from drill_env._cli import figure_problem, output_file_problem
+
+    return ((output_file_problem(a.json, "--json") if a.json else None) or (figure_problem(a.plot, "--plot") if a.plot else None)
+            or (figure_problem(a.profile, "--profile") if a.profile else None))
+
+
+def main(argv: Iterable[str] | None = None) -> int:
 
     from .evaluate import format_table
 
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
     if a.from_json:
-        problem = (output_file_problem(a.json, "--json") if a.json else None) or (figure_problem(a.plot, "--plot") if a.plot else None)
+        problem = _output_problem(a)
         if problem:
             p.error(problem)
         try:
@@ -531,15 +654,17 @@ def main(argv: Iterable[str] | None = None) -> int:
         board = leaderboard(doc["groups"])
         gnames = list(doc["groups"])
         print("## Leaderboard" if a.markdown else "== leaderboard")
-        print(f"rank per group by return (per 0.01 s), ties by stick-slip index; ordered by mean rank over {len(gnames)} groups, "
-              f"{doc['suite']['episodes']} paired episodes per policy and group")
+        print(f"{LEADERBOARD_NOTE}; {len(gnames)} groups, {doc['suite']['episodes']} paired episodes per policy and group")
+        if any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values()):
+            print("note: some summaries come from drill-env 0.3.0 or earlier and hold no per-episode values: their aggregate "
+                  "uses the group means and has no interval")
         print()
         print(format_leaderboard(board, gnames, markdown=a.markdown))
         goals = _print_goals(p, doc["groups"], a.goal, a.markdown)
         if a.json:
-            Path(a.json).write_text(json.dumps(_jsonable({**doc, "leaderboard": board, **goals}), indent=2, allow_nan=False) + "\n")
-        if a.plot:
-            plot_leaderboard(board, gnames, a.plot)
+            out = {**doc, "aggregate": aggregate_json(board), "leaderboard": board, **goals}
+            Path(a.json).write_text(json.dumps(jsonable(out), indent=2, allow_nan=False) + "\n")
+        _figures(doc["groups"], board, gnames, a.plot, a.profile)
         return 0
     suite = SUITES[a.suite]
     if a.groups is not None:
@@ -556,7 +681,7 @@ def main(argv: Iterable[str] | None = None) -> int:
     if a.seed_offset < 0 or a.seed_offset + a.episodes > SEED_BLOCK:
         p.error(f"--seed-offset {a.seed_offset} with --episodes {a.episodes}: need 0 <= offset and offset + episodes <= {SEED_BLOCK} "
                 f"(the seed block of each group)")
-    problem = (output_file_problem(a.json, "--json") if a.json else None) or (figure_problem(a.plot, "--plot") if a.plot else None)
+    problem = _output_problem(a)
     if problem:
         p.error(problem)
     try:
@@ -588,21 +713,27 @@ def main(argv: Iterable[str] | None = None) -> int:
         print(format_table(ev, markdown=a.markdown))
         print()
     print("## Leaderboard" if a.markdown else "== leaderboard")
-    print(f"rank per group by return (per 0.01 s), ties by stick-slip index; ordered by mean rank over {len(groups)} groups, "
-          f"{a.episodes} paired episodes per policy and group")
+    print(f"{LEADERBOARD_NOTE}; {len(groups)} groups, {a.episodes} paired episodes per policy and group")
     print()
     print(format_leaderboard(board, gnames, markdown=a.markdown))
     goals = _print_goals(p, summaries, a.goal, a.markdown)
     if a.json:
-        doc = {"groups": summaries, "leaderboard": board, **goals,
+        doc = {"groups": summaries, "aggregate": aggregate_json(board), "leaderboard": board, **goals,
                "suite": {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
                          "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
                          "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}}
         # the per-policy env_kwargs may hold a DrillConfig (mistuned groups keep the simulated env's own kwargs)
-        Path(a.json).write_text(json.dumps(_jsonable(doc), indent=2, allow_nan=False) + "\n")
-    if a.plot:
-        plot_leaderboard(board, gnames, a.plot)
+        Path(a.json).write_text(json.dumps(jsonable(doc), indent=2, allow_nan=False) + "\n")
+    _figures(summaries, board, gnames, a.plot, a.profile)
     return 0
+
+
+def _figures(groups: Mapping[str, Any], board: Sequence[Mapping[str, Any]], gnames: Sequence[str], plot: str | None,
+             profile: str | None) -> None:
+    if plot:
+        plot_leaderboard(board, gnames, plot)
+    if profile:
+        plot_profiles(groups, board, profile)
 
 
 if __name__ == "__main__":

@@ -68,6 +68,7 @@ def run_controller(name: str, cfg: DrillConfig, *, duration: float, perturbation
     import drill_env  # noqa: F401  (registers the ids)
 
     from .controllers import make_controller
+    from .evaluation.rollout import rollout
 
     env_kwargs: dict[str, Any] = dict(options or {})
     ctrl_name = name
@@ -81,7 +82,7 @@ def run_controller(name: str, cfg: DrillConfig, *, duration: float, perturbation
     env_id = "DrillString-v0" if cfg.model == "fe" else "DrillStringLumped-v0"
     env = gym.make(env_id, config=cfg, warmup=False, max_episode_steps=steps, **env_kwargs)
     ctrl = make_controller(ctrl_name, env)
-    obs, info = env.reset(seed=0, options={
+    series = rollout(env, ctrl, 0, options={
         "rpm": cfg.operation.rpm,
         "wob_kn": cfg.operation.wob_kn,
         "epsilon_mpa": cfg.rock.epsilon / 1e6,
@@ -89,30 +90,10 @@ def run_controller(name: str, cfg: DrillConfig, *, duration: float, perturbation
         "perturbation": perturbation,
         "warmup": False,
     })
-    ctrl.reset()
-    rpm = np.empty(steps)
-    stuck = np.empty(steps)
-    rop = np.empty(steps)
-    mse = np.empty(steps)
-    off = np.empty(steps)
-    back = np.empty(steps)
-    status = "ok"
-    n = 0
-    for n in range(1, steps + 1):
-        action, _ = ctrl.predict(obs, deterministic=True)
-        obs, reward, terminated, truncated, info = env.step(action)
-        i = n - 1
-        rpm[i], stuck[i], rop[i], mse[i] = info["bit_rpm_mean"], info["stuck_fraction"], info["rop_m_per_h"], info["mse_mpa"]
-        off[i], back[i] = info["off_bottom_fraction"], info["backward_fraction"]
-        if terminated:
-            status = "bounced" if info.get("bounced") else "terminated"
-            break
-        if truncated:
-            break
     env.close()
-    t = control_dt * (np.arange(n) + 0.5)
-    return ControllerRun(t, rpm[:n], stuck[:n], rop[:n], mse[:n], off[:n], back[:n], status, n * control_dt,
-                         {"controller": name, "env_kwargs": env_kwargs})
+    status = ("bounced" if series.bounced else "terminated") if series.terminated else "ok"
+    return ControllerRun(series.t, series.bit_rpm, series.stuck, series.rop, series.mse, series.off_bottom, series.backward, status,
+                         len(series) * series.control_dt, {"controller": name, "env_kwargs": env_kwargs})
 
 
 def _description(name: str) -> str:

@@ -17,6 +17,15 @@ Definitions and their edge cases (each pinned in ``tests/test_metrics.py``):
   window with fewer than two samples is left out; ``inf`` when any window has a mean speed ≤ 0 (the
   sweeps mark such cells as stalled); ``nan`` when no window has two samples (an empty or one-sample
   series: nothing measured).
+* **stick-slip severity** (:func:`stick_slip_severity`): the same windows, with the *nominal*
+  (commanded) speed as the denominator, ``(max − min)/(2 Ω_nom)``: 0 for steady rotation, 1 for a
+  bit that stops and reaches twice the commanded speed, like the index, but finite wherever the
+  commanded speed is positive. A stalled window (bit at rest throughout) has severity 0 and is
+  counted in the stuck fraction, where it belongs; the index of such a window is ``inf``.
+  ``nan`` when no window has two samples. The headline metric of the evaluations; the classic
+  index is what the literature reports and is kept beside it.
+* **stalled windows** (:func:`stalled_windows`): the windows whose mean bit speed is ≤ 0 (the
+  ones that make the classic index infinite).
 * **stuck fraction**, **time off bottom** (:func:`fraction`): the mean of the per-sample fractions
   (a 1/0 flag per sample, or the fraction of each control interval); ``nan`` for an empty series.
   Lift-offs count the 0 → >0 transitions, a series that starts off bottom counting one.
@@ -46,6 +55,9 @@ __all__ = [
     "rate_of_penetration",
     "specific_energy",
     "stick_slip_index",
+    "stick_slip_severity",
+    "stalled_windows",
+    "windows",
     "fraction",
     "interval_rop",
     "interval_mse",
@@ -86,27 +98,54 @@ def specific_energy(work: float, area: float, drilled: float) -> float:
 
 
 # ------------------------------------------------------------------ series
-def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S) -> float:
-    """Mean over consecutive ``window``-second windows of the :func:`range_ratio` of bit speed.
-
-    0 for steady rotation, 1 for a bit that stops and reaches twice its mean speed. Edge cases: see
-    the module docstring (``inf`` for a stalled window, ``nan`` when nothing is measured).
-    """
+def windows(t: np.ndarray, window: float = WINDOW_S) -> list[np.ndarray]:
+    """Boolean masks of the consecutive ``window``-second windows of the sample times ``t`` (the
+    windows of the stick-slip index): ``floor(span/window + ½)`` windows, at least one, the last one
+    taking the remainder (a trailing part shorter than half a window joins the last window); windows
+    with fewer than two samples are left out. Empty for fewer than two samples."""
     t = np.asarray(t, float)
-    omega = np.asarray(omega, float)
     if t.size < 2:
-        return math.nan
+        return []
     span = t[-1] - t[0]
     n_win = max(1, int(math.floor(span / window + 0.5)))
     edges = t[0] + window * np.arange(n_win + 1)
     edges[-1] = max(edges[-1], t[-1]) + 1e-12
-    vals = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        w = omega[(t >= a) & (t < b)]
-        if w.size < 2:
-            continue
-        vals.append(range_ratio(float(w.min()), float(w.max()), float(w.mean())))
+    masks = [(t >= a) & (t < b) for a, b in zip(edges[:-1], edges[1:])]
+    return [m for m in masks if m.sum() >= 2]
+
+
+def stick_slip_index(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S) -> float:
+    """Mean over consecutive ``window``-second windows (:func:`windows`) of the :func:`range_ratio`
+    of bit speed.
+
+    0 for steady rotation, 1 for a bit that stops and reaches twice its mean speed. Edge cases: see
+    the module docstring (``inf`` for a stalled window, ``nan`` when nothing is measured).
+    """
+    omega = np.asarray(omega, float)
+    vals = [range_ratio(float(omega[m].min()), float(omega[m].max()), float(omega[m].mean())) for m in windows(t, window)]
     return float(np.mean(vals)) if vals else math.nan
+
+
+def stick_slip_severity(t: np.ndarray, omega: np.ndarray, nominal: np.ndarray | float, window: float = WINDOW_S) -> float:
+    """Mean over the windows of :func:`stick_slip_index` of ``(max − min)/(2 Ω_nom)``: the bit-speed
+    excursion against the nominal (commanded) speed ``nominal`` (a value, or one per sample, whose
+    window mean is taken) instead of the bit's own mean speed, so a stalled or slow window does not
+    blow it up. ``nan`` when no window has two samples or a window's nominal speed is not positive."""
+    omega = np.asarray(omega, float)
+    nom = np.broadcast_to(np.asarray(nominal, float), omega.shape)
+    vals = []
+    for m in windows(t, window):
+        ref = float(nom[m].mean())
+        if not ref > 0.0:
+            return math.nan
+        vals.append((float(omega[m].max()) - float(omega[m].min())) / (2.0 * ref))
+    return float(np.mean(vals)) if vals else math.nan
+
+
+def stalled_windows(t: np.ndarray, omega: np.ndarray, window: float = WINDOW_S) -> int:
+    """How many windows of :func:`stick_slip_index` have a mean bit speed ≤ 0 (a stalled bit)."""
+    omega = np.asarray(omega, float)
+    return int(sum(float(omega[m].mean()) <= 0.0 for m in windows(t, window)))
 
 
 def fraction(x: Sequence[float] | np.ndarray) -> float:

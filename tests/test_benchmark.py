@@ -44,29 +44,95 @@ def test_mistuned_config_is_scaled():
 
 
 def _summ(ret, ssi):
-    return {"return_scaled": ret, "stick_slip_index": ssi}
+    return {"return": ret, "stick_slip_severity": ssi}
 
 
-def test_leaderboard_ranking_hand_made():
+def _pol(values, kind="controller", sev=0.1):
+    """A policy summary of one group as Evaluation.summary() gives it: IQM with its interval, the episodes."""
+    from agents.evaluation.stats import group_statistics
+
+    st = group_statistics(values)
+    return {"kind": kind, "return": float(np.mean(values)), "return_iqm": st["iqm"], "return_iqm_ci95": st["iqm_ci95"],
+            "stick_slip_severity": sev, "stick_slip_severity_iqm": sev, "per_episode": {"return": list(map(float, values))}}
+
+
+def test_group_ranks_hand_made():
     groups = {
         "g1": {"a": _summ(10.0, 0.5), "b": _summ(5.0, 0.1), "c": _summ(10.0, 0.2)},  # c beats a on the tie
         "g2": {"a": _summ(1.0, 0.5), "b": _summ(3.0, 0.1), "c": _summ(float("nan"), 0.2)},  # nan ranks last
     }
     assert B.group_ranks(groups["g1"]) == {"c": 1, "a": 2, "b": 3}
     assert B.group_ranks(groups["g2"]) == {"b": 1, "a": 2, "c": 3}
+    # the IQM is what ranks when the summary has it
+    groups["g1"]["b"] = {**_summ(5.0, 0.1), "return_iqm": 11.0}
+    assert B.group_ranks(groups["g1"])["b"] == 1
+
+
+def test_leaderboard_aggregate_with_intervals_and_ties_hand_made():
+    rng = np.random.default_rng(0)
+    n = 20
+
+    def ep(mu):
+        return mu + rng.normal(0, 0.5, n)
+
+    groups = {}
+    for g, scale in (("g1", 1.0), ("g2", 3.0)):  # returns on other scales: normalised per group
+        groups[g] = {"constant": _pol(scale * ep(0.0)), "x": _pol(scale * ep(10.0)), "b": _pol(scale * ep(10.05), kind="model"),
+                     "a": _pol(scale * ep(15.0), kind="model")}
+    lo, hi = B.normalisation(groups["g2"])
+    assert lo == groups["g2"]["constant"]["return_iqm"] and hi == groups["g2"]["x"]["return_iqm"]  # models are no classical
     board = B.leaderboard(groups)
-    # mean ranks all 2.0 -> ties by the mean normalised return, then by name
     by = {r["policy"]: r for r in board}
-    assert by["a"]["mean_rank"] == 2.0 and by["b"]["mean_rank"] == 2.0 and by["c"]["mean_rank"] == 2.0
-    assert by["a"]["mean_normalised_return"] == pytest.approx(0.5)  # 1 in g1, 0 in g2
-    assert by["b"]["mean_normalised_return"] == pytest.approx(0.5)  # 0 in g1, 1 in g2
-    assert by["c"]["mean_normalised_return"] == pytest.approx(1.0)  # 1 in g1, none in g2
-    assert [r["policy"] for r in board] == ["c", "a", "b"]
-    assert [r["position"] for r in board] == [1, 2, 3]
-    groups["g1"]["b"] = _summ(20.0, 0.9)
-    assert B.leaderboard(groups)[0]["policy"] == "b"  # ranks 1 and 1
+    assert [r["policy"] for r in board][0] == "a" and by["a"]["rank"] == 1 and not by["a"]["tied"]
+    assert by["a"]["iqm"] == pytest.approx(1.5, abs=0.05) and by["x"]["iqm"] == pytest.approx(1.0, abs=0.02)
+    assert by["constant"]["iqm"] == pytest.approx(0.0, abs=0.02)
+    lo_a, hi_a = by["a"]["ci95"]
+    assert lo_a < by["a"]["iqm"] < hi_a and hi_a - lo_a < 0.1
+    # b and x are indistinguishable: tied, one rank; the constant set-points come last
+    assert by["b"]["rank"] == by["x"]["rank"] == 2 and by["b"]["tied"] and by["x"]["tied"]
+    assert by["constant"]["rank"] == 4 and not by["constant"]["tied"]
+    # probability of improvement over each group's best classical controller (x)
+    assert by["a"]["prob_improvement"] == pytest.approx(1.0) and by["constant"]["prob_improvement"] == pytest.approx(0.0)
+    assert 0.2 < by["b"]["prob_improvement"] < 0.8 and by["x"]["prob_improvement"] == pytest.approx(0.5)
+    agg = B.aggregate_json(board)
+    assert set(agg["a"]) == {"iqm", "ci95", "prob_improvement", "prob_improvement_ci95", "rank", "tied"}
     text = B.format_leaderboard(board, ["g1", "g2"], markdown=True)
-    assert text.splitlines()[0].startswith("| # | policy | mean rank | g1 | g2")
+    assert text.splitlines()[0].startswith("| # | policy | normalised return, IQM [95 %] | P(> best classical) | g1 | g2")
+    assert "| =2 |" in text and "| 1 | a |" in text
+
+
+def test_an_outlier_episode_does_not_swing_the_aggregate():
+    """The robustness the IQM buys: one absurd episode (a stall's infinite-looking return) moves the
+    mean by far more than the interquartile mean."""
+    rng = np.random.default_rng(1)
+    good = 10 + rng.normal(0, 0.5, 20)
+    bad = good.copy()
+    bad[0] = -5000.0
+    g = {"g": {"constant": _pol(rng.normal(0, 0.5, 20)), "x": _pol(good), "y": _pol(bad)}}
+    by = {r["policy"]: r for r in B.leaderboard(g)}
+    assert by["y"]["iqm"] == pytest.approx(by["x"]["iqm"], abs=0.1)
+    assert g["g"]["y"]["return"] < g["g"]["x"]["return"] - 200
+
+
+def test_old_json_summaries_still_load(tmp_path, capsys):
+    """A --json of drill-env 0.3.0 (``return`` the raw sum, ``return_scaled`` per 0.01 s, no per-episode
+    values) still combines: its return per 0.01 s is used, without intervals."""
+    old = {"suite": {"episodes": 2, "seed_offset": 0, "groups": {}},
+           "groups": {"paper": {"constant": {"kind": "controller", "return": 190.0, "return_scaled": 1900.0, "stick_slip_index": 1.0,
+                                             "seed": 20000},
+                                "z_torque": {"kind": "controller", "return": 300.0, "return_scaled": 3000.0, "stick_slip_index": 0.3,
+                                             "seed": 20000},
+                                "ppo": {"kind": "model", "return": 400.0, "return_scaled": 4000.0, "stick_slip_index": 0.1,
+                                        "seed": 20000}}}}
+    f = tmp_path / "old.json"
+    f.write_text(json.dumps(old))
+    out = tmp_path / "new.json"
+    assert B.main(["--from-json", str(f), "--json", str(out)]) == 0
+    assert "no per-episode values" in capsys.readouterr().out
+    doc = json.loads(out.read_text())
+    assert doc["groups"]["paper"]["ppo"]["return"] == 4000.0 and doc["groups"]["paper"]["ppo"]["return_raw"] == 400.0
+    assert doc["aggregate"]["ppo"]["iqm"] == pytest.approx((4000 - 1900) / (3000 - 1900))
+    assert doc["aggregate"]["ppo"]["ci95"] == [None, None] and doc["aggregate"]["ppo"]["rank"] == 1
 
 
 def test_cli_small_suite(tmp_path, capsys):
@@ -75,14 +141,16 @@ def test_cli_small_suite(tmp_path, capsys):
                  "--plot", str(png), "--markdown", "--no-progress"])
     assert rc == 0
     text = capsys.readouterr().out
-    assert "Leaderboard" in text and "| # | policy | mean rank | paper | latency" in text
+    assert "Leaderboard" in text and "| # | policy | normalised return, IQM [95 %] | P(> best classical) | paper | latency" in text
     doc = json.loads(out.read_text())
-    assert set(doc) == {"groups", "leaderboard", "suite"}
+    assert set(doc) == {"groups", "aggregate", "leaderboard", "suite"}
+    assert set(doc["aggregate"]) == {"constant", "soft_torque"} and doc["aggregate"]["constant"]["iqm"] == pytest.approx(0.0)
     assert set(doc["groups"]) == {"paper", "latency"}
     for g, pols in doc["groups"].items():
         assert set(pols) == {"constant", "soft_torque"}
-        for k in ("stick_slip_index", "stick_slip_index_ci95", "stuck_fraction", "off_bottom_fraction", "rop_m_per_h",
-                  "mse_mpa", "return", "bounces", "episodes"):
+        for k in ("stick_slip_severity", "stick_slip_severity_iqm", "stick_slip_index", "stick_slip_index_ci95", "stuck_fraction",
+                  "off_bottom_fraction", "rop_m_per_h", "mse_mpa", "return", "return_iqm", "return_iqm_ci95", "return_raw", "bounces",
+                  "episodes", "per_episode"):
             assert k in pols["constant"]
         assert "paired_vs_constant" in pols["soft_torque"]
         assert pols["constant"]["seed"] == doc["suite"]["groups"][g]["base_seed"]
@@ -106,7 +174,7 @@ def test_cli_small_suite_with_a_model(tmp_path, capsys):
     for g in ("paper", "short"):
         pol = doc["groups"][g]
         assert set(pol) == names and pol[agent]["episodes"] == 1
-        assert np.isfinite(pol[agent]["return_scaled"]) and pol[agent]["seed"] == pol["z_torque"]["seed"] == B.STANDARD[g].seed
+        assert np.isfinite(pol[agent]["return"]) and pol[agent]["seed"] == pol["z_torque"]["seed"] == B.STANDARD[g].seed
         # the rules run on the model's own env options (its drive and control interval)
         for sfx in B.RULE_SUFFIXES:
             assert pol[agent + sfx]["env_kwargs"]["drive"] == "z_torque" and pol[agent + sfx]["env_kwargs"]["control_dt"] == 0.1
@@ -121,7 +189,7 @@ def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
     assert B.main(["--groups", "mistuned_short", "--json", str(b), *base]) == 0
     capsys.readouterr()
     assert B.main(["--from-json", str(a), str(b), "--json", str(c), "--markdown", "--plot", str(tmp_path / "c.png")]) == 0
-    assert "| # | policy | mean rank | paper | latency | mistuned_short |" in capsys.readouterr().out
+    assert "| paper | latency | mistuned_short | mean rank |" in capsys.readouterr().out
     doc = json.loads(c.read_text())
     assert list(doc["groups"]) == ["paper", "latency", "mistuned_short"] and len(doc["leaderboard"]) == 2
     whole = B.leaderboard(doc["groups"])
@@ -154,6 +222,12 @@ def test_goal_check_hand_made():
     assert [(r["return_ok"], r["index_ok"]) for r in rows] == [(True, True), (False, True)]
     text = B.format_goal(rows, "agent", markdown=True)
     assert "met in 1 of 2 groups" in text and "| g2 | 10 | 10 (x) | 0.000 | 0.300 (x) | index only |" in text
+    # below the best return but tied with it by the intervals: the return part of the goal is met
+    groups["g2"]["agent"]["return_iqm_ci95"] = [9.0, 10.5]
+    groups["g2"]["x"]["return_iqm_ci95"] = [9.5, 10.5]
+    rows = B.goal_check(groups, "agent")
+    assert rows[1]["return_ok"] and rows[1]["return_tied"]
+    assert "| g2 | 10 (tied) |" in B.format_goal(rows, "agent", markdown=True)
     with pytest.raises(ValueError, match="not in group"):
         B.goal_check(groups, "nobody")
 

@@ -5,6 +5,8 @@ import json
 import sys
 import types
 
+import math
+
 import numpy as np
 import pytest
 
@@ -53,9 +55,42 @@ def test_episode_metrics_definitions():
     mse = np.r_[np.full(n // 2, 30.0), np.full(n // 2, np.inf)]
     m = episode_metrics(steady, np.zeros(n), rop, mse, np.zeros(n), False, 0.01)
     assert m["mse_mpa"] == pytest.approx(30.0) and m["rop_m_per_h"] == pytest.approx(5.0)
-    # a short (bounced) episode is measured over what it has
+    # a short (bounced) episode is measured over what it has, if that is at least half a window (10 s)
+    m = episode_metrics(om[:1200], np.zeros(1200), np.ones(1200), np.ones(1200), np.zeros(1200), True, 0.01)
+    assert m["bounces"] == 1.0 and m["stick_slip_index"] > 0.9 and m["duration_s"] == pytest.approx(12.0)
+    assert m["index_measured"] == 1.0
+    # shorter than that it is not indexed: flagged, not silently measured on a few seconds
     m = episode_metrics(om[:800], np.zeros(800), np.ones(800), np.ones(800), np.zeros(800), True, 0.01)
-    assert m["bounces"] == 1.0 and m["stick_slip_index"] > 0.9 and m["duration_s"] == pytest.approx(8.0)
+    assert m["bounces"] == 1.0 and m["duration_s"] == pytest.approx(8.0)
+    assert math.isnan(m["stick_slip_index"]) and math.isnan(m["stick_slip_severity"]) and m["index_measured"] == 0.0
+    # the return counts rewards per 0.01 s: ten times the sum at a 0.1 s control interval
+    m = episode_metrics(steady[:300], np.zeros(300), np.ones(300), np.ones(300), np.ones(300), False, 0.1)
+    assert m["return"] == pytest.approx(3000.0) and m["return_raw"] == pytest.approx(300.0)
+
+
+def test_severity_is_finite_where_the_index_blows_up():
+    """The edge cases of the headline metric: a stalled window, an all-stuck episode, a 3 s episode."""
+    n = 3000
+    t = 0.01 * (np.arange(n) + 0.5)
+    # classic stick-slip at 60 rpm nominal: stops, reaches twice the nominal speed -> both near 1
+    om = 60 + 60 * np.sin(2 * np.pi * 0.45 * t)
+    m = episode_metrics(om, np.zeros(n), np.ones(n), np.ones(n), np.zeros(n), False, 0.01, nominal_rpm=60.0)
+    assert m["stick_slip_severity"] == pytest.approx(1.0, abs=0.01) and m["stick_slip_index"] == pytest.approx(1.0, abs=0.02)
+    # a bit that crawls at 1 rpm with 1 rpm swings: the index is 0.5 (it sees a "mild" oscillation),
+    # the severity against the 60 rpm nominal is 1/60: both finite; a bit that stalls in the measured
+    # window (mean <= 0) makes the index infinite while the severity stays the excursion over nominal
+    crawl = np.where(t < 10, om, 1.0 + np.sin(2 * np.pi * 0.45 * t))
+    m = episode_metrics(crawl, np.zeros(n), np.ones(n), np.ones(n), np.zeros(n), False, 0.01, nominal_rpm=60.0)
+    assert m["stick_slip_index"] == pytest.approx(1.0, abs=0.02) and m["stick_slip_severity"] == pytest.approx(1 / 60, rel=0.02)
+    stall = np.where(t < 10, om, 0.0)
+    m = episode_metrics(stall, np.ones(n), np.zeros(n), np.full(n, np.inf), np.zeros(n), False, 0.01, nominal_rpm=60.0)
+    assert m["stick_slip_index"] == math.inf and m["stalled_windows"] == 1.0
+    assert m["stick_slip_severity"] == 0.0 and m["stuck_fraction"] == 1.0  # the stall shows on the stuck fraction
+    assert m["rop_m_per_h"] == 0.0 and m["mse_mpa"] == math.inf
+    # a 3 s episode, shorter than the settle time: flagged, neither index is reported
+    m = episode_metrics(om[:300], np.zeros(300), np.ones(300), np.ones(300), np.zeros(300), True, 0.01, nominal_rpm=60.0)
+    assert m["index_measured"] == 0.0 and math.isnan(m["stick_slip_index"]) and math.isnan(m["stick_slip_severity"])
+    assert math.isnan(m["stick_slip_index_episode"])
 
 
 def test_intervals():
@@ -148,7 +183,7 @@ def test_cli_outputs(tmp_path, capsys):
                "--plot", str(png), "--no-progress"])
     assert rc == 0
     out = capsys.readouterr().out
-    assert "(max - min)/(2 mean) of bit speed over 20 s windows" in out and "constant" in out
+    assert "(max - min)/(2 mean) over the same windows" in out and "constant" in out
     res = json.loads(js.read_text())
     assert set(res) == {"constant", "z_torque"}
     assert set(METRICS) <= set(res["z_torque"])

@@ -71,10 +71,14 @@ def test_series_metrics_short_and_off_bottom():
 
 
 def test_episode_metrics_edges_are_those_of_the_one_definition():
-    n = 100
-    m = E.episode_metrics(np.zeros(n), np.ones(n), np.zeros(n), np.full(n, np.inf), np.zeros(n), False, 0.01)
+    n = 3000  # an all-stuck 30 s episode
+    m = E.episode_metrics(np.zeros(n), np.ones(n), np.zeros(n), np.full(n, np.inf), np.zeros(n), False, 0.01, nominal_rpm=60.0)
     assert m["mse_mpa"] == math.inf  # nothing drilled (was nan in the evaluation, inf elsewhere)
     assert m["stick_slip_index"] == math.inf and m["stuck_fraction"] == 1.0 and m["rop_m_per_h"] == 0.0
+    assert m["stick_slip_severity"] == 0.0 and m["stalled_windows"] == 1.0
+    # 1 s of it: too short to index, flagged
+    m = E.episode_metrics(np.zeros(100), np.ones(100), np.zeros(100), np.full(100, np.inf), np.zeros(100), False, 0.01)
+    assert math.isnan(m["stick_slip_index"]) and m["index_measured"] == 0.0 and m["stuck_fraction"] == 1.0
     m = E.episode_metrics([60.0], [0.0], [1.0], [1.0], [1.0], True, 0.01)
     assert math.isnan(m["stick_slip_index"])  # one interval: nothing measured (was 0.0)
 

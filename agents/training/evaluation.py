@@ -56,18 +56,14 @@ def plot_eval_curve(run_dir: Path, title: str = "") -> Path | None:
     return out
 
 
-def _all_controllers(controllers: Any, env_kwargs: dict[str, Any]) -> list[str]:
-    """The classical controllers that ``--controllers all`` of ``python -m agents.evaluate`` picks for an env
-    (those whose observation set the env has and, on a compliant drive, those that do not act through the stiff one)."""
+def _controllers(spec: str, env_kwargs: dict[str, Any]) -> list[str]:
+    """The classical controllers of ``spec`` (``all`` or a list) for an env, as ``python -m agents.evaluate``
+    resolves them (:func:`agents.evaluation.policies.resolve_controllers`)."""
     from drill_env.envs.config import make_env_config
 
-    from ..evaluate import env_options
+    from ..evaluation.policies import env_options, resolve_controllers
 
-    ecfg = make_env_config(**env_options(env_kwargs))
-    names = controllers.applicable_controllers(ecfg)
-    for name in names:
-        controllers.controller_class(name).check_env_config(ecfg)
-    return names
+    return resolve_controllers(spec, make_env_config(**env_options(env_kwargs)))
 
 
 def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_EVAL_SEED, controllers: str = "all",
@@ -83,7 +79,6 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
     summary as written to the JSON, or None when the evaluation fails (with a message; training
     results are kept either way).
     """
-    from .. import controllers as ctrl_mod
     from .. import evaluate as ev_mod
 
     run_dir = Path(run_dir)
@@ -97,8 +92,7 @@ def final_evaluation(run_dir: str | Path, episodes: int = 20, seed: int = FINAL_
     if not quiet:
         print("final evaluation (the same as:", shlex.join(cmd) + ")", flush=True)
     try:
-        names = (_all_controllers(ctrl_mod, ctrl_kwargs) if controllers == "all"
-                 else [c.strip() for c in controllers.split(",") if c.strip()])
+        names = _controllers(controllers, ctrl_kwargs)
         entries = [ev_mod.controller_entry(c, cfg["env_id"], ctrl_kwargs) for c in names]
         entries.append(ev_mod.model_entry(str(run_dir), cfg["algo"], cfg["env_id"], ctrl_kwargs))
         ev = ev_mod.evaluate(entries, episodes, seed, ev_mod.DEFAULT_SETTLE, progress=not quiet)
