@@ -62,7 +62,7 @@ from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, control
                        resolve_controllers)
 from .evaluation import stats
 
-__all__ = ["aggregate", "aggregate_json", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -378,6 +378,22 @@ def leaderboard(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> list[d
     return rows
 
 
+def stability(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], k: int = 3) -> dict[str, Any]:
+    """How often the leaderboard's top ``k`` (by the aggregate) survive a stratified bootstrap of the
+    episodes (:func:`agents.evaluation.stats.top_k_stability`); ``nan`` fractions without per-episode values."""
+    scales = {g: normalisation(pols) for g, pols in groups.items()}
+    scores = {g: {p: stats.normalise(_episodes(pol, RANK_METRIC), *scales[g]) for p, pol in pols.items() if "per_episode" in pol}
+              for g, pols in groups.items()}
+    return stats.top_k_stability(scores, k)
+
+
+def format_stability(st: Mapping[str, Any]) -> str:
+    if not st.get("top"):
+        return "top-3 stability: not measured (no per-episode values)"
+    return (f"top {len(st['top'])} ({', '.join(st['top'])}) kept in {100 * st['ordered']:.0f} % of {st['resamples']} stratified "
+            f"bootstrap resamples of the episodes, in any order in {100 * st['as_set']:.0f} %")
+
+
 def aggregate_json(board: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
     """The JSON's top-level ``aggregate``: ``{policy: {iqm, ci95, prob_improvement, prob_improvement_ci95, rank, tied}}``."""
     keys = ("iqm", "ci95", "prob_improvement", "prob_improvement_ci95", "rank", "tied")
@@ -660,9 +676,12 @@ def main(argv: Iterable[str] | None = None) -> int:
                   "uses the group means and has no interval")
         print()
         print(format_leaderboard(board, gnames, markdown=a.markdown))
+        st = stability(doc["groups"])
+        print()
+        print(format_stability(st))
         goals = _print_goals(p, doc["groups"], a.goal, a.markdown)
         if a.json:
-            out = {**doc, "aggregate": aggregate_json(board), "leaderboard": board, **goals}
+            out = {**doc, "aggregate": aggregate_json(board), "stability": st, "leaderboard": board, **goals}
             Path(a.json).write_text(json.dumps(jsonable(out), indent=2, allow_nan=False) + "\n")
         _figures(doc["groups"], board, gnames, a.plot, a.profile)
         return 0
@@ -716,9 +735,12 @@ def main(argv: Iterable[str] | None = None) -> int:
     print(f"{LEADERBOARD_NOTE}; {len(groups)} groups, {a.episodes} paired episodes per policy and group")
     print()
     print(format_leaderboard(board, gnames, markdown=a.markdown))
+    st = stability(summaries)
+    print()
+    print(format_stability(st))
     goals = _print_goals(p, summaries, a.goal, a.markdown)
     if a.json:
-        doc = {"groups": summaries, "aggregate": aggregate_json(board), "leaderboard": board, **goals,
+        doc = {"groups": summaries, "aggregate": aggregate_json(board), "stability": st, "leaderboard": board, **goals,
                "suite": {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
                          "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
                          "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}}

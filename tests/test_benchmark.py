@@ -94,6 +94,10 @@ def test_leaderboard_aggregate_with_intervals_and_ties_hand_made():
     # probability of improvement over each group's best classical controller (x)
     assert by["a"]["prob_improvement"] == pytest.approx(1.0) and by["constant"]["prob_improvement"] == pytest.approx(0.0)
     assert 0.2 < by["b"]["prob_improvement"] < 0.8 and by["x"]["prob_improvement"] == pytest.approx(0.5)
+    # the top three survive resampling as a set; their order (x and b tied) does not
+    st = B.stability(groups)
+    assert st["top"][0] == "a" and set(st["top"]) == {"a", "x", "b"} and st["as_set"] == 1.0 and st["ordered"] < 0.9
+    assert "kept in" in B.format_stability(st)
     agg = B.aggregate_json(board)
     assert set(agg["a"]) == {"iqm", "ci95", "prob_improvement", "prob_improvement_ci95", "rank", "tied"}
     text = B.format_leaderboard(board, ["g1", "g2"], markdown=True)
@@ -143,7 +147,7 @@ def test_cli_small_suite(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "Leaderboard" in text and "| # | policy | normalised return, IQM [95 %] | P(> best classical) | paper | latency" in text
     doc = json.loads(out.read_text())
-    assert set(doc) == {"groups", "aggregate", "leaderboard", "suite"}
+    assert set(doc) == {"groups", "aggregate", "stability", "leaderboard", "suite"}
     assert set(doc["aggregate"]) == {"constant", "soft_torque"} and doc["aggregate"]["constant"]["iqm"] == pytest.approx(0.0)
     assert set(doc["groups"]) == {"paper", "latency"}
     for g, pols in doc["groups"].items():

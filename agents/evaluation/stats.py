@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["interval95", "wilson95", "CONFIDENCE", "N_RESAMPLES", "iqm", "bootstrap_interval", "group_statistics", "normalise", "aggregate_iqm",
+__all__ = ["interval95", "wilson95", "top_k_stability", "CONFIDENCE", "N_RESAMPLES", "iqm", "bootstrap_interval", "group_statistics", "normalise", "aggregate_iqm",
            "probability_of_improvement", "tiers", "performance_profile"]
 
 CONFIDENCE = 0.95
@@ -197,3 +197,45 @@ def wilson95(k: int, n: int) -> tuple[float, float, float]:
         return float("nan"), float("nan"), float("nan")
     ci = stats.binomtest(int(k), int(n)).proportion_ci(0.95, method="wilson")
     return k / n, float(ci.low), float(ci.high)
+
+
+def top_k_stability(scores: Mapping[str, Mapping[str, np.ndarray]], k: int = 3, n_resamples: int = 1000, seed: int = SEED) -> dict[str, Any]:
+    """How often the top ``k`` of a leaderboard survive a stratified bootstrap of its episodes.
+
+    ``scores[group][policy]`` are the policies' per-episode normalised scores in a group, on the same
+    (paired) episodes. Each resample draws episode indices within every group (``scipy.stats.bootstrap``
+    over the index sets; the same indices for every policy of a group), recomputes every policy's
+    pooled IQM and compares its top ``k`` with the data's. Returns the fraction of resamples that keep
+    the same ``k`` in the same order (``ordered``) and as a set (``as_set``), and the top ``k``."""
+    from scipy import stats
+
+    groups = [g for g in scores if scores[g]]
+    policies = sorted(set.intersection(*(set(scores[g]) for g in groups))) if groups else []
+    mats = []  # per group: (policies, episodes)
+    for g in groups:
+        m = np.array([np.asarray(scores[g][p], float) for p in policies])
+        if m.ndim != 2 or m.shape[1] < 2 or not np.all(np.isfinite(m)):
+            continue
+        mats.append(m)
+    if not mats or len(policies) < k:
+        return {"ordered": math.nan, "as_set": math.nan, "top": [], "resamples": 0}
+
+    top = np.argsort(-iqm(np.concatenate(mats, axis=-1), axis=-1))[:k]
+
+    def same(ordered: bool):
+        def statistic(*idx: np.ndarray, axis: int = -1) -> np.ndarray:
+            # idx: one (resamples, n_g) array per group
+            pooled = np.concatenate([m[:, i.astype(int)] for m, i in zip(mats, idx)], axis=-1)  # (P, resamples, N)
+            order = np.argsort(-iqm(pooled, axis=-1), axis=0)[:k]  # (k, resamples)
+            if ordered:
+                return np.all(order == top[:, None], axis=0).astype(float)
+            return np.all(np.sort(order, axis=0) == np.sort(top)[:, None], axis=0).astype(float)
+        return statistic
+
+    idx = tuple(np.arange(m.shape[1], dtype=float) for m in mats)
+    out = {}
+    for key, ordered in (("ordered", True), ("as_set", False)):
+        res = stats.bootstrap(idx, same(ordered), vectorized=True, paired=False, n_resamples=n_resamples, method="percentile",
+                              rng=np.random.default_rng(seed))
+        out[key] = float(np.mean(res.bootstrap_distribution))
+    return {**out, "top": [policies[i] for i in top], "resamples": n_resamples}
