@@ -133,10 +133,16 @@ class DrillStringEnv(gym.Env):
     {reward_table}
 
     Defaults: ``w_rop = w_fluctuation = w_stuck = w_speed_deviation = 1``, ``w_action = 0.1``,
-    ``w_off_bottom = w_backward = 2`` (a bit off bottom neither cuts nor is steered, and its landings
-    and backward turns damage the cutters: twice the cost of the same time stuck), ``bounce_penalty
-    = 100``. Steady drilling at the nominal set-points earns +1 per interval; developed stick-slip
-    costs about 0.3–0.5 in fluctuation and a few per cent in stuck time. The reward is computed with
+    ``w_off_bottom = w_backward = 5``, ``bounce_penalty = 100``. Steady drilling at the nominal
+    set-points earns +1 per interval; developed stick-slip costs about 0.3–0.5 in fluctuation and a
+    few per cent in stuck time; a stalled bit costs 2 per interval (stuck and fluctuation). The ROP
+    term is measured on the hole bottom, so a bit off bottom earns nothing there; the off-bottom and
+    backward terms price what bouncing and backward rotation do to the cutters and the BHA: a second
+    off bottom costs five seconds of nominal drilling. Five is the smallest round weight at which,
+    on the benchmark's seeds, no fixed weight-on-bit shift that bounces the bit more (−1 to +2 kN on
+    the Z-torque drive) earns more than the shift that bounces it least, in any group (with 2, a
+    +2 kN shift that spends 14 % of the time off bottom beat −1 kN at 3 % on generated wells: the ROP
+    it bought paid for the bouncing; README, "how to read the benchmark"). The reward is computed with
     its terms in one place (the numba kernel), so single and batched envs give the same bits.
     ``info`` also holds the interval's metrics (the episode-level metrics of :mod:`drill_env.metrics`,
     such as the 20 s windowed stick-slip index, are computed from them by ``agents.evaluate``):
@@ -198,6 +204,8 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
+    * v0 (drill-env 0.3, later): ``w_off_bottom`` and ``w_backward`` default to 5 (were 2), so that bouncing
+      the bit for ROP does not pay.
     * v0 (drill-env 0.3): unilateral contact at the bit (the rock never pulls on the bit: a stuck bit
       the string lifts rises, a bit turning backwards while pushed down is held instead of sinking;
       docs/MODEL.md), and the rate of penetration (``info["rop_m_per_h"]``, ``info["mse_mpa"]`` and the
