@@ -278,3 +278,22 @@ def test_help(capsys):
     out = capsys.readouterr().out
     for g in B.STANDARD:
         assert g in out
+
+
+@pytest.mark.slow
+def test_bouncing_for_rop_does_not_pay():
+    """The reward prices lift-off: on the suite's paper-string groups, a fixed +2 kN shift on the
+    Z-torque drive buys ROP by bouncing the bit and earns less than the -1 kN shift that does not
+    (measured over 20 episodes per group: README, "how to read the benchmark")."""
+    from agents.evaluate import evaluate
+    from agents.evaluation.policies import Entry
+
+    for g in ("paper", "high_wob"):
+        grp = B.STANDARD[g]
+        kw = {**grp.env_kwargs, "drive": "z_torque"}
+        entries = [Entry(name, lambda env, a=a: B.FixedAction((0.0, a), name), grp.env_id, kw, "rule")
+                   for name, a in (("minus1", -0.5), ("plus2", 1.0))]
+        s = evaluate(entries, 6, grp.seed, progress=False).summary()
+        assert s["plus2"]["off_bottom_fraction"] > s["minus1"]["off_bottom_fraction"] + 0.1
+        assert s["plus2"]["rop_m_per_h"] > s["minus1"]["rop_m_per_h"]
+        assert s["plus2"]["return"] < s["minus1"]["return"]
