@@ -69,7 +69,9 @@ SEED_BASE = 20000  # the first seed of the suite
 SEED_BLOCK = 1000  # seeds per group: episodes + seed offset <= SEED_BLOCK
 #: seed ranges training uses (train.py): training envs 0+, EvalCallback 5000+, final evaluation 10000+
 TRAINING_SEEDS = {"training": (0, 5000), "eval_callback": (5000, 10000), "final_evaluation": (10000, SEED_BASE)}
-DEFAULT_EPISODES = 20  # the whole standard suite, 8 controllers: 2.9 min measured (10 episodes: 1.4 min)
+#: episodes per policy and group: the whole standard suite, 8 controllers, took 6.5 min on 2 busy cores (2.9 min idle
+#: before the aggregates); its top three kept their places as a set in 97 % of 1000 bootstrap resamples (README)
+DEFAULT_EPISODES = 20
 PAPER_YAML = "configs/paper.yaml"
 
 
@@ -572,8 +574,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="performance profiles: the fraction of each policy's episodes whose normalised return exceeds tau")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--goal", action="append", default=[], metavar="POLICY",
-                   help="print, per group, whether POLICY (a name on the leaderboard, e.g. a model's) meets the goal: return at "
-                        f"least the best classical controller's, stick-slip index within {GOAL_INDEX_MARGIN:g} of the best classical one's")
+                   help="print, per group, whether POLICY (a name on the leaderboard, e.g. a model's) meets the goal: IQM return at "
+                        f"least the best classical controller's (or tied with it), stick-slip severity within {GOAL_INDEX_MARGIN:g} of the best classical one's")
     p.add_argument("--from-json", nargs="+", default=None, metavar="IN.json",
                    help="run nothing: combine earlier --json outputs (runs of other --groups, or of other policies on the "
                         "same groups, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
@@ -667,23 +669,9 @@ def main(argv: Iterable[str] | None = None) -> int:
             doc = _combine(a.from_json)
         except ValueError as exc:
             p.error(str(exc))
-        board = leaderboard(doc["groups"])
-        gnames = list(doc["groups"])
-        print("## Leaderboard" if a.markdown else "== leaderboard")
-        print(f"{LEADERBOARD_NOTE}; {len(gnames)} groups, {doc['suite']['episodes']} paired episodes per policy and group")
-        if any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values()):
-            print("note: some summaries come from drill-env 0.3.0 or earlier and hold no per-episode values: their aggregate "
-                  "uses the group means and has no interval")
-        print()
-        print(format_leaderboard(board, gnames, markdown=a.markdown))
-        st = stability(doc["groups"])
-        print()
-        print(format_stability(st))
-        goals = _print_goals(p, doc["groups"], a.goal, a.markdown)
-        if a.json:
-            out = {**doc, "aggregate": aggregate_json(board), "stability": st, "leaderboard": board, **goals}
-            Path(a.json).write_text(json.dumps(jsonable(out), indent=2, allow_nan=False) + "\n")
-        _figures(doc["groups"], board, gnames, a.plot, a.profile)
+        old = any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values())
+        _report(p, a, doc["groups"], doc["suite"], "note: some summaries come from drill-env 0.3.0 or earlier and hold no "
+                "per-episode values: their aggregate uses the group means and has no interval" if old else None)
         return 0
     suite = SUITES[a.suite]
     if a.groups is not None:
@@ -722,8 +710,6 @@ def main(argv: Iterable[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     summaries = {g: ev.summary() for g, ev in evs.items()}
-    board = leaderboard(summaries)
-    gnames = [g.name for g in groups]
     for g in groups:
         ev = evs[g.name]
         print(f"## {g.name}: {g.description} ({g.env_id}, seeds {ev.seeds[0]}..{ev.seeds[-1]})" if a.markdown else
@@ -731,31 +717,36 @@ def main(argv: Iterable[str] | None = None) -> int:
         print()
         print(format_table(ev, markdown=a.markdown))
         print()
-    print("## Leaderboard" if a.markdown else "== leaderboard")
-    print(f"{LEADERBOARD_NOTE}; {len(groups)} groups, {a.episodes} paired episodes per policy and group")
-    print()
-    print(format_leaderboard(board, gnames, markdown=a.markdown))
-    st = stability(summaries)
-    print()
-    print(format_stability(st))
-    goals = _print_goals(p, summaries, a.goal, a.markdown)
-    if a.json:
-        doc = {"groups": summaries, "aggregate": aggregate_json(board), "stability": st, "leaderboard": board, **goals,
-               "suite": {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
-                         "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
-                         "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}}
-        # the per-policy env_kwargs may hold a DrillConfig (mistuned groups keep the simulated env's own kwargs)
-        Path(a.json).write_text(json.dumps(jsonable(doc), indent=2, allow_nan=False) + "\n")
-    _figures(summaries, board, gnames, a.plot, a.profile)
+    suite = {"name": a.suite, "episodes": a.episodes, "seed_offset": a.seed_offset, "settle_s": DEFAULT_SETTLE,
+             "rank_metric": RANK_METRIC, "tie_metric": TIE_METRIC,
+             "groups": {g.name: {**g.settings(), "seeds": [evs[g.name].seeds[0], evs[g.name].seeds[-1]]} for g in groups}}
+    _report(p, a, summaries, suite)
     return 0
 
 
-def _figures(groups: Mapping[str, Any], board: Sequence[Mapping[str, Any]], gnames: Sequence[str], plot: str | None,
-             profile: str | None) -> None:
-    if plot:
-        plot_leaderboard(board, gnames, plot)
-    if profile:
-        plot_profiles(groups, board, profile)
+def _report(p: argparse.ArgumentParser, a: argparse.Namespace, groups: Mapping[str, Any], suite: Mapping[str, Any],
+            note: str | None = None) -> None:
+    """Print the leaderboard, its stability and the goal checks; write the JSON and the figures."""
+    board = leaderboard(groups)
+    gnames = list(groups)
+    print("## Leaderboard" if a.markdown else "== leaderboard")
+    print(f"{LEADERBOARD_NOTE}; {len(gnames)} groups, {suite['episodes']} paired episodes per policy and group")
+    if note:
+        print(note)
+    print()
+    print(format_leaderboard(board, gnames, markdown=a.markdown))
+    st = stability(groups)
+    print()
+    print(format_stability(st))
+    goals = _print_goals(p, groups, a.goal, a.markdown)
+    if a.json:
+        doc = {"groups": groups, "aggregate": aggregate_json(board), "stability": st, "leaderboard": board, **goals, "suite": suite}
+        # the per-policy env_kwargs may hold a DrillConfig (mistuned groups keep the simulated env's own kwargs)
+        Path(a.json).write_text(json.dumps(jsonable(doc), indent=2, allow_nan=False) + "\n")
+    if a.plot:
+        plot_leaderboard(board, gnames, a.plot)
+    if a.profile:
+        plot_profiles(groups, board, a.profile)
 
 
 if __name__ == "__main__":

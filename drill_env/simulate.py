@@ -258,48 +258,9 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
             break
     if bar is not None:
         bar.close()
-    out = out[:row]
-    c = ig.C
-    series = {
-        "t": out[:, c["t"]],
-        "bit_rpm": rad_to_rpm(out[:, c["bit_omega"]]),
-        "surface_rpm": rad_to_rpm(out[:, c["surface_omega"]]),
-        "setpoint_rpm": rad_to_rpm(out[:, c["setpoint_omega"]]),
-        "bit_velocity": out[:, c["bit_velocity"]],
-        "block_velocity": out[:, c["block_velocity"]],
-        "wob": out[:, c["wob"]],
-        "hook_load": out[:, c["hook_load"]],
-        "tob": out[:, c["tob"]],
-        "surface_torque": out[:, c["surface_torque"]],
-        "motor_torque": out[:, c["motor_torque"]],
-        "depth_of_cut": out[:, c["depth_of_cut"]],
-        "bit_depth": out[:, c["bit_depth"]],
-        "hole_depth": out[:, c["hole_depth"]],
-        "stuck": out[:, c["stuck"]].astype(np.int8),
-        "regime": out[:, c["regime"]].astype(np.int8),
-        "off_bottom": out[:, c["off_bottom"]].astype(np.int8),
-        "backward": (out[:, c["bit_omega"]] < 0.0).astype(np.int8),
-        "backward_detected": out[:, c["backward_detected"]].astype(np.int8),
-    }
+    series = _series(out[:row])
     status = "bounced" if sys_.stopped else "ok"
-    acc = sys_.acc
-    steps = max(acc[ig.A_STEPS], 1.0)
-    summary = {
-        "off_bottom_fraction": float(acc[ig.A_OFF_BOTTOM] / steps),
-        "liftoffs": int(acc[ig.A_LIFTOFFS]),
-        "max_flight_m": float(acc[ig.A_FLIGHT_MAX]),
-        "backward_fraction": float(acc[ig.A_BACKWARD] / steps),
-        "min_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MIN])) if acc[ig.A_STEPS] > 0 else float("nan"),
-        "stuck_fraction": float(acc[ig.A_STUCK] / steps),
-        "min_tob": float(acc[ig.A_TOB_MIN]) if acc[ig.A_STEPS] > 0 else float("nan"),
-        "max_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MAX])) if acc[ig.A_STEPS] > 0 else float("nan"),
-        "min_wob": float(acc[ig.A_WOB_MIN]) if acc[ig.A_STEPS] > 0 else float("nan"),
-        "max_wob": float(acc[ig.A_WOB_MAX]) if acc[ig.A_STEPS] > 0 else float("nan"),
-        "drilled_m": float(acc[ig.A_HOLE1] - acc[ig.A_HOLE0]),
-        "backward_detected_fraction": float(acc[ig.A_DETECTED] / steps),
-        "backward_detections": int(acc[ig.A_DETECT_ENTRIES]),
-        "backward_detected_times": _onsets(series["t"], series["backward_detected"]),
-    }
+    summary = _summary(sys_.acc, series)
     meta = {
         "model": cfg.model,
         "wob_kn": cfg.operation.wob_kn,
@@ -329,6 +290,55 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
             "gravity_change": e1["gravity"] - e0["gravity"],
         }
     return SimulationResult(series, status, sys_.time, meta, energy, summary)
+
+
+def _series(out: np.ndarray) -> dict[str, np.ndarray]:
+    """The named, unit-converted series of :data:`UNITS` from the kernel's samples ``out``."""
+    c = ig.C
+    return {
+        "t": out[:, c["t"]],
+        "bit_rpm": rad_to_rpm(out[:, c["bit_omega"]]),
+        "surface_rpm": rad_to_rpm(out[:, c["surface_omega"]]),
+        "setpoint_rpm": rad_to_rpm(out[:, c["setpoint_omega"]]),
+        "bit_velocity": out[:, c["bit_velocity"]],
+        "block_velocity": out[:, c["block_velocity"]],
+        "wob": out[:, c["wob"]],
+        "hook_load": out[:, c["hook_load"]],
+        "tob": out[:, c["tob"]],
+        "surface_torque": out[:, c["surface_torque"]],
+        "motor_torque": out[:, c["motor_torque"]],
+        "depth_of_cut": out[:, c["depth_of_cut"]],
+        "bit_depth": out[:, c["bit_depth"]],
+        "hole_depth": out[:, c["hole_depth"]],
+        "stuck": out[:, c["stuck"]].astype(np.int8),
+        "regime": out[:, c["regime"]].astype(np.int8),
+        "off_bottom": out[:, c["off_bottom"]].astype(np.int8),
+        "backward": (out[:, c["bit_omega"]] < 0.0).astype(np.int8),
+        "backward_detected": out[:, c["backward_detected"]].astype(np.int8),
+    }
+
+
+def _summary(acc: np.ndarray, series: dict[str, np.ndarray]) -> dict:
+    """The whole-run figures of :func:`simulate`'s ``summary`` from the run's statistics ``acc`` (every
+    step counted) and its sampled ``series`` (the instants of the detections)."""
+    steps = max(acc[ig.A_STEPS], 1.0)
+    measured = acc[ig.A_STEPS] > 0
+    return {
+        "off_bottom_fraction": float(acc[ig.A_OFF_BOTTOM] / steps),
+        "liftoffs": int(acc[ig.A_LIFTOFFS]),
+        "max_flight_m": float(acc[ig.A_FLIGHT_MAX]),
+        "backward_fraction": float(acc[ig.A_BACKWARD] / steps),
+        "min_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MIN])) if measured else float("nan"),
+        "stuck_fraction": float(acc[ig.A_STUCK] / steps),
+        "min_tob": float(acc[ig.A_TOB_MIN]) if measured else float("nan"),
+        "max_bit_rpm": float(rad_to_rpm(acc[ig.A_OMEGA_MAX])) if measured else float("nan"),
+        "min_wob": float(acc[ig.A_WOB_MIN]) if measured else float("nan"),
+        "max_wob": float(acc[ig.A_WOB_MAX]) if measured else float("nan"),
+        "drilled_m": float(acc[ig.A_HOLE1] - acc[ig.A_HOLE0]),
+        "backward_detected_fraction": float(acc[ig.A_DETECTED] / steps),
+        "backward_detections": int(acc[ig.A_DETECT_ENTRIES]),
+        "backward_detected_times": _onsets(series["t"], series["backward_detected"]),
+    }
 
 
 def _onsets(t: np.ndarray, flag: np.ndarray, limit: int = 1000) -> list[float]:
