@@ -512,7 +512,7 @@ def plot_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence[s
     cb = fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02)
     cb.set_label("IQM return, normalised per group (0 = constant set-points, 1 = best classical)", fontsize=8)
     ax.set_title(title or "benchmark: rank per group (text; by IQM return), ordered by the aggregate normalised return "
-                          "(=: tied by the 95 % intervals)", fontsize=9)
+                          "(=: tied by the 95 % intervals)", fontsize=9, pad=16)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -525,8 +525,8 @@ def plot_profiles(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], board: 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    taus = np.linspace(-1.0, 2.0, 301)
-    fig, ax = plt.subplots(figsize=(8, 5))
+    taus = np.linspace(-3.0, 2.0, 501)
+    fig, ax = plt.subplots(figsize=(11, 5))
     scales = {g: normalisation(pols) for g, pols in groups.items()}
     for i, r in enumerate(board):
         p = r["policy"]
@@ -539,7 +539,9 @@ def plot_profiles(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], board: 
     ax.set_ylabel("fraction of episodes with normalised return > τ")
     ax.set_title("performance profiles over every episode of every group", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left", ncol=1 if len(board) < 9 else 2)
+    ax.set_xlim(taus[0], taus[-1])
+    ax.set_ylim(0, 1)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
