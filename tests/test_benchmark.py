@@ -291,7 +291,7 @@ def test_bouncing_for_rop_does_not_pay():
     for g in ("paper", "high_wob"):
         grp = B.STANDARD[g]
         kw = {**grp.env_kwargs, "drive": "z_torque"}
-        entries = [Entry(name, lambda env, a=a: B.FixedAction((0.0, a), name), grp.env_id, kw, "rule")
+        entries = [Entry(name, lambda env, a=a, name=name: B.FixedAction((0.0, a), name), grp.env_id, kw, "rule")
                    for name, a in (("minus1", -0.5), ("plus2", 1.0))]
         s = evaluate(entries, 6, grp.seed, progress=False).summary()
         assert s["plus2"]["off_bottom_fraction"] > s["minus1"]["off_bottom_fraction"] + 0.1
