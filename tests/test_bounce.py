@@ -187,20 +187,28 @@ def test_landing_is_continuous_in_the_surface(paper):
 # ------------------------------------------------------------------------------------------
 # energy and convergence through bouncing
 # ------------------------------------------------------------------------------------------
+def energy_residuals(cfg, wob, rpm, duration=300.0, steps=(2e-3, 1e-3)):
+    """``{dt: (residual, energy terms, summary)}``: rig + hook + gravity − (Δkinetic + Δstrain + damping
+    + bit) [J] of a run at each step."""
+    res = {}
+    for dt in steps:
+        r = simulate(cfg, wob_kn=wob, rpm=rpm, duration=duration, dt=dt, track_energy=True)
+        e = r.energy
+        supplied = e["rig"] + e["hook"] + e["gravity_work"]
+        used = e["kinetic_change"] + e["strain_change"] + e["damping"] + e["bit"]
+        res[dt] = (supplied - used, e, r.summary)
+    return res
+
+
 @pytest.mark.slow
 def test_energy_balance_through_repeated_liftoffs_and_landings(paper):
     # 22 kN / 150 rpm bounces at the fourth torsional mode: 834 lift-offs in 300 s, 4 % off bottom.
     # Measured residual: 3.5e-3 of the rig work (2.3 % of the damping loss) at 2 ms, 1.4e-3 at 1 ms
     # (stick-slip without bouncing: 8.8e-5); first order in the step, as the scheme's event pairing.
-    res = {}
-    for dt in (2e-3, 1e-3):
-        r = simulate(paper, wob_kn=22, rpm=150, duration=300, dt=dt, track_energy=True)
-        assert r.summary["liftoffs"] > 500 and r.summary["off_bottom_fraction"] > 0.02
-        e = r.energy
-        supplied = e["rig"] + e["hook"] + e["gravity_work"]
-        used = e["kinetic_change"] + e["strain_change"] + e["damping"] + e["bit"]
-        res[dt] = (supplied - used, e)
-    resid, e = res[2e-3]
+    res = energy_residuals(paper, 22, 150)
+    for _, _, sm in res.values():
+        assert sm["liftoffs"] > 500 and sm["off_bottom_fraction"] > 0.02
+    resid, e, _ = res[2e-3]
     assert abs(resid) < 0.01 * e["rig"]
     assert abs(resid) < 0.03 * e["damping"]
     assert abs(res[1e-3][0]) < 0.6 * abs(resid)
@@ -431,15 +439,10 @@ def test_energy_balance_through_stick_and_liftoff_sequences(paper):
     # the step. It is 4 % of the damping loss at 2 ms (damping is a smaller share of the budget here:
     # the bit does 93 % of the rig work); like every event of the scheme, each lift-off, landing and
     # stop is placed within one step
-    res = {}
-    for dt in (2e-3, 1e-3):
-        r = simulate(paper, wob_kn=20, rpm=60, duration=300, dt=dt, track_energy=True)
-        assert r.summary["liftoffs"] > 500 and r.summary["backward_fraction"] > 0.01
-        e = r.energy
-        supplied = e["rig"] + e["hook"] + e["gravity_work"]
-        used = e["kinetic_change"] + e["strain_change"] + e["damping"] + e["bit"]
-        res[dt] = (supplied - used, e)
-    resid, e = res[2e-3]
+    res = energy_residuals(paper, 20, 60)
+    for _, _, sm in res.values():
+        assert sm["liftoffs"] > 500 and sm["backward_fraction"] > 0.01
+    resid, e, _ = res[2e-3]
     assert abs(resid) < 3.5e-3 * e["rig"]  # the bouncing test's residual at 2 ms
     assert abs(resid) < 0.05 * e["damping"]
     assert abs(res[1e-3][0]) < 0.6 * abs(resid)
