@@ -88,7 +88,6 @@ __all__ = [
 
 DEFAULT_SETTLE = 10.0  # [s] left out of the stick-slip index (the CLI's default)
 DEFAULT_CONTROLLERS = "constant,soft_torque,soft_speed,z_torque"
-_jsonable = jsonable  # the name agents.benchmark imported before the split
 
 # ---------------------------------------------------------------------------------------- evaluation
 @dataclasses.dataclass
