@@ -38,7 +38,7 @@ import numpy as np
 from . import integrator as ig
 from ._cli import HelpFormatter, figure_problem, output_file_problem
 from .config import ConfigError, DrillConfig, load_config
-from .metrics import series_metrics
+from .metrics import WINDOW_S, series_metrics
 from .system import DrillSystem
 from .units import rad_to_rpm, rpm_to_rad
 
@@ -348,6 +348,25 @@ def _onsets(t: np.ndarray, flag: np.ndarray, limit: int = 1000) -> list[float]:
     return [float(x) for x in np.asarray(t)[idx[:limit]]]
 
 
+def _print_metrics(m: dict, span: float) -> None:
+    """The CLI's line on the measured part of the run (``span`` seconds): the stick-slip index and the
+    dominant frequency only where the record can hold them (half a 20 s window; two periods of the
+    frequency found), said so where it cannot."""
+    onset = m["onset_s"]
+    head = f"last {span:.1f} s: "
+    if span >= 0.5 * WINDOW_S:
+        head += f"stick-slip index {m['stick_slip_index']:.3f} (max-min)/(2 mean) over 20 s windows, "
+    else:
+        head += f"stick-slip index not measured (shorter than half a {WINDOW_S:g} s window), "
+    f = m["dominant_frequency_hz"]
+    freq = f"dominant {f:.3f} Hz" if f > 0 and span * f >= 2.0 else "dominant frequency not measured (fewer than two periods)"
+    print(
+        head + f"stuck {100 * m['stuck_fraction']:.1f}% of the time, bit speed {rad_to_rpm(m['omega_min']):.1f}-"
+        f"{rad_to_rpm(m['omega_max']):.1f} rpm, {freq}, ROP {m['rop_m_per_h']:.2f} m/h (hole bottom; bit's own advance "
+        f"{m['bit_advance_m_per_h']:.2f} m/h), first stick {'none' if onset is None else f'{onset:.1f} s'}"
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m drill_env.simulate",
@@ -391,7 +410,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(problem)
     res = _run(cfg, sys_, every, args.duration, args.sample_dt, args.perturbation, not args.no_progress, False)
     written = res.save(args.out)
-    m = res.metrics(t_from=min(res.end_time / 2, max(0.0, res.end_time - 200.0)))
+    t_from = min(res.end_time / 2, max(0.0, res.end_time - 200.0))
+    m = res.metrics(t_from=t_from)
     if res.bounced:
         print(f"warning: the bit bounced (depth of cut < 0) at t = {res.end_time:.3f} s; the run stopped there "
               f"(--on-bounce stop) and {written} holds the samples up to that time", file=sys.stderr)
@@ -414,14 +434,7 @@ def main(argv: list[str] | None = None) -> int:
             + (f", first at {times[0]:.2f} s" if times else "")
         )
     if "onset_s" in m:  # fewer than two samples (a bounce right at the start): no metrics
-        onset = m["onset_s"]
-        print(
-            f"second half: stick-slip index {m['stick_slip_index']:.3f} (max-min)/(2 mean) over 20 s windows, "
-            f"stuck {100 * m['stuck_fraction']:.1f}% of the time, bit speed {rad_to_rpm(m['omega_min']):.1f}-{rad_to_rpm(m['omega_max']):.1f} rpm, "
-            f"dominant {m['dominant_frequency_hz']:.3f} Hz, ROP {m['rop_m_per_h']:.2f} m/h (hole bottom; bit's own "
-            f"advance {m['bit_advance_m_per_h']:.2f} m/h), "
-            f"first stick {'none' if onset is None else f'{onset:.1f} s'}"
-        )
+        _print_metrics(m, res.end_time - t_from)
     if args.plot and res.series["t"].size >= 4:
         res.plot(args.plot)
         print(f"wrote {args.plot}")

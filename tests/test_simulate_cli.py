@@ -97,3 +97,16 @@ def test_cli_reports_backward_rotation_and_keeps_the_torque_in_the_friction_band
         assert z["backward"].any()
         assert z["tob"].min() >= -T_fs * (1 + 1e-9)
         assert json.loads(str(z["summary"]))["min_tob"] >= -T_fs * (1 + 1e-9)
+
+
+def test_cli_does_not_report_an_index_or_a_frequency_it_did_not_measure(tmp_path, capsys):
+    """A 5 s run holds no 20 s window: the index is said to be unmeasured, not printed as 0.00x;
+    a 1 s run holds no two periods of the first mode either."""
+    for duration, freq_measured in (("5", True), ("1", False)):
+        assert main(["--duration", duration, "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 0
+        line = capsys.readouterr().out.splitlines()[-1]
+        assert line.startswith(f"last {float(duration):.1f} s: stick-slip index not measured (shorter than half a 20 s window)")
+        assert ("dominant frequency not measured" in line) is not freq_measured
+    assert main(["--duration", "60", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 0
+    line = capsys.readouterr().out.splitlines()[-1]
+    assert line.startswith("last 60.0 s: stick-slip index 0.") and "Hz" in line
