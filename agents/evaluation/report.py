@@ -66,8 +66,8 @@ def format_table(ev: Evaluation, markdown: bool = False) -> str:
             if nm == ev.baseline:
                 continue
             p = s[nm][f"paired_vs_{ev.baseline}"]
-            si, rp = p["stick_slip_index"], p["rop_m_per_h"]
-            lines.append(f"  {nm}: stick-slip index {si['relative_pct']:+.0f} % (Δ {si['diff']:+.3f} [{si['diff_ci95'][0]:+.3f}, {si['diff_ci95'][1]:+.3f}]), "
+            si, rp = p["stick_slip_severity"], p["rop_m_per_h"]
+            lines.append(f"  {nm}: stick-slip severity {si['relative_pct']:+.0f} % (Δ {si['diff']:+.3f} [{si['diff_ci95'][0]:+.3f}, {si['diff_ci95'][1]:+.3f}]), "
                          f"ROP {rp['relative_pct']:+.1f} % (Δ {rp['diff']:+.2f} [{rp['diff_ci95'][0]:+.2f}, {rp['diff_ci95'][1]:+.2f}] m/h)")
     return "\n".join(lines)
 
