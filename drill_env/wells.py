@@ -166,8 +166,8 @@ WARMUP_HORIZON = 150.0  # [s], the env's default warmup_max: the first stick mus
 REGIMES = ("first_mode", "higher_mode", "bouncing")
 #: a warm-up is a runaway (rejected by the generator) above these: mean ROP / steady ROP, and
 #: |bit speed| / rig speed (accepted wells, 200 draws: up to 1.45 and 7.1; first-mode stick-slip 1.0-1.2 and 2-3).
-#: With unilateral contact only the speed criterion still rejects (extreme stick-slip with backward
-#: spins, 0.7 % of the points tried); the ROP one guards against the sinking bit of drill-env 0.2
+#: Only the speed criterion rejects points in 200 draws (extreme stick-slip with backward spins, 0.7 %
+#: of the points tried); the ROP one rejects none and stays as a guard
 RUNAWAY_ROP_RATIO = 2.0
 RUNAWAY_SPEED_RATIO = 8.0
 #: a warm-up stalls (rejected) when one stick lasts longer than this many first-mode periods 1/f_1

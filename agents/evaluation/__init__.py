@@ -1,3 +1,5 @@
-"""The evaluation pipeline's steps that are shared by ``agents.evaluate``, ``agents.benchmark`` and
-training's final evaluation: :mod:`.stats` (interquartile means, bootstrap intervals, normalised
-scores, probabilities of improvement, tiers)."""
+"""The evaluation pipeline shared by ``agents.evaluate``, ``agents.benchmark``, training's final
+evaluation and the controller sweeps, one module per step: :mod:`.policies` (what runs) →
+:mod:`.rollout` (one episode as per-interval series) → :mod:`.metrics` (episode metrics, from
+:mod:`drill_env.metrics`) → :mod:`.stats` (interquartile means, bootstrap intervals, normalised
+scores, probabilities of improvement, tiers) → :mod:`.report` (table, JSON, CSV, figure)."""

@@ -52,9 +52,10 @@ def _clean(x: Sequence[float] | np.ndarray) -> np.ndarray:
 def bootstrap_interval(samples: Sequence[np.ndarray], statistic: Callable[..., np.ndarray],
                        n_resamples: int = N_RESAMPLES, seed: int = SEED) -> tuple[float, float]:
     """95 % percentile bootstrap interval of ``statistic(*samples, axis=-1)``; each sample is
-    resampled on its own along its last axis (stratified: one stratum per sample; a 2-D sample of
-    shape (k, n) is resampled by columns, which keeps paired values together). ``(nan, nan)`` when a
-    sample has fewer than two values; the value itself twice when every sample is constant."""
+    resampled on its own along its last axis (stratified: one stratum per sample; paired values are
+    resampled together by bootstrapping their indices, as :func:`probability_of_improvement` does).
+    ``(nan, nan)`` when a sample has fewer than two values; the value itself twice when every sample
+    is constant."""
     from scipy import stats
 
     samples = [np.asarray(s, float) for s in samples]
