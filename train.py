@@ -64,7 +64,7 @@ from agents.training import (  # noqa: F401  (the names of the former train.py m
     train,
     validate_section,
 )
-from agents.training.cli import hyperparam, json_mapping, new_run, nonneg_int, positive_float, positive_int, resume_run
+from agents.training.cli import hyperparam, json_mapping, new_run, nonneg_int, numba_threads, positive_float, positive_int, resume_run
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -109,8 +109,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stop learning after MIN minutes of this session (saved like a finished run; --resume continues)")
     g.add_argument("--device", default="cpu", help="torch device (default: cpu)")
     g.add_argument("--torch-threads", type=positive_int, default=1, metavar="N", help="torch intra-op threads (default: 1)")
-    g.add_argument("--numba-threads", type=positive_int, default=1, metavar="N",
-                   help="numba threads of the batched env (default: 1; 2 helps only on an idle 2-core machine)")
+    g.add_argument("--numba-threads", type=numba_threads, default=1, metavar="N",
+                   help="numba threads of the batched env (its num_threads; default: 1, no thread pool; more threads were "
+                        "slower next to the learner in every case measured, benchmarks/bench_sb3.py)")
     g.add_argument("--no-progress-bar", action="store_true", help="no progress bar (it needs tqdm and rich)")
     g.add_argument("--verbose", type=int, default=0, choices=(0, 1, 2), help="SB3 verbosity (default: 0)")
     return ap

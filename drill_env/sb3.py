@@ -5,6 +5,9 @@
     venv = make_sb3_vec_env("DrillStringLumped-v0", num_envs=8, seed=0)
     PPO("MlpPolicy", venv).learn(10_000)
 
+At full speed whatever was imported first and however OpenMP is set: the batch steps its sub-envs
+without a thread pool and :func:`make_sb3_vec_env` sets PyTorch to one thread (``torch_threads``).
+
 SB3 cannot take a Gymnasium ``VectorEnv``; :class:`SB3VecEnv` wraps
 :class:`~drill_env.vector_env.DrillStringVectorEnv` (same-step autoreset, as SB3 expects) and
 returns SB3's per-env info dicts with ``terminal_observation`` and ``TimeLimit.truncated``.
@@ -113,11 +116,27 @@ class SB3VecEnv(VecEnv):
         return indices
 
 
-def make_sb3_vec_env(env_id: str = "DrillString-v0", num_envs: int = 8, seed: int | None = None, **kwargs: Any) -> SB3VecEnv:
-    """Build the native batch for a registered id and wrap it for Stable-Baselines3."""
+def make_sb3_vec_env(env_id: str = "DrillString-v0", num_envs: int = 8, seed: int | None = None, torch_threads: int | None = 1,
+                     **kwargs: Any) -> SB3VecEnv:
+    """Build the native batch for a registered id and wrap it for Stable-Baselines3.
+
+    ``kwargs`` are the env's options (and the batch's ``num_threads``, default 1: no numba thread
+    pool). ``torch_threads`` (default 1) sets PyTorch's intra-op threads (``torch.set_num_threads``, a
+    process-wide setting) so that nothing spins: the learner's small networks gain little from a second
+    thread on an idle machine and lose several times when the cores are shared (two trainings at a time:
+    PPO 9,000 against 1,700 env steps/s, RecurrentPPO 710 against 250, SAC 520 against 200;
+    benchmarks/bench_sb3.py). ``None`` leaves PyTorch as it is.
+    """
     import gymnasium as gym
 
     import drill_env  # noqa: F401  (registration)
+
+    if torch_threads is not None:
+        if not isinstance(torch_threads, (int, np.integer)) or isinstance(torch_threads, bool) or torch_threads < 1:
+            raise ValueError(f"torch_threads = {torch_threads!r} must be a positive integer, or None to leave PyTorch's setting")
+        import torch
+
+        torch.set_num_threads(int(torch_threads))
 
     spec = gym.spec(env_id)
     if spec.vector_entry_point is None:

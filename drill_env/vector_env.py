@@ -1,5 +1,6 @@
-"""Native batched drillstring environments: ``N`` simulations stepped by one numba call parallel
-over cores (``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``).
+"""Native batched drillstring environments: ``N`` simulations stepped by one numba call, one after
+the other by default or over ``num_threads`` cores
+(``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``).
 
 * :class:`DrillStringVectorEnv`: ``DrillString-v0`` / ``DrillStringLumped-v0``, every sub-env on the
   configured string;
@@ -42,14 +43,36 @@ if TYPE_CHECKING:
 __all__ = ["DrillStringVectorEnv", "DrillStringWellsVectorEnv"]
 
 
+def check_num_threads(num_threads: Any) -> int:
+    """``num_threads`` of a batched env, checked: an integer from 1 to numba's thread count."""
+    import numba
+
+    top = numba.config.NUMBA_NUM_THREADS
+    if not isinstance(num_threads, (int, np.integer)) or isinstance(num_threads, bool) or not 1 <= num_threads <= top:
+        raise ValueError(f"num_threads = {num_threads!r} must be an integer from 1 to {top} (numba's thread count, "
+                         f"NUMBA_NUM_THREADS; 1 = no thread pool, the default)")
+    return int(num_threads)
+
+
 class DrillStringVectorEnv(VectorEnv):
-    """``num_envs`` drillstrings in one batch (options: those of :class:`~drill_env.envs.DrillStringEnv`)."""
+    """``num_envs`` drillstrings in one batch (options: those of :class:`~drill_env.envs.DrillStringEnv`).
+
+    ``num_threads``: numba threads that step the sub-envs. 1 (the default) steps them one after the
+    other on the calling thread and starts no thread pool: next to a PyTorch learner nothing spins, so
+    any Stable-Baselines3 / sb3-contrib algorithm runs at full speed whatever was imported first and
+    however OpenMP is configured. More threads spread the sub-envs over cores (the same bits): it pays
+    only when stepping the batch is nearly all the work on an otherwise idle machine
+    (benchmarks/bench_env.py); next to a learner on a loaded machine it was several times slower
+    (benchmarks/bench_sb3.py).
+    """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None,
+                 num_threads: int = 1, **kwargs: Any) -> None:
         if not isinstance(num_envs, (int, np.integer)) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs = {num_envs!r} must be a positive integer")
+        self.num_threads = check_num_threads(num_threads)
         if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
             raise ValueError(f"max_episode_steps = {max_episode_steps!r} must be a positive integer or None")
         if render_mode is not None:
@@ -91,6 +114,13 @@ class DrillStringVectorEnv(VectorEnv):
         for i in range(n):
             self._install(i, ph)
         self._needs_reset = True
+
+    def _parallel_kernel(self):
+        """The threaded batch kernel, with numba's thread count set to ``num_threads`` for this call's thread."""
+        import numba
+
+        numba.set_num_threads(self.num_threads)
+        return K.env_step_batch_parallel
 
     # ------------------------------------------------------------------ storage
     def _initial_physics(self) -> Physics:
@@ -193,8 +223,9 @@ class DrillStringVectorEnv(VectorEnv):
             a[:] = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
         except (ValueError, TypeError):
             raise ValueError(bad_action_message(actions, (self.num_envs, 2), "actions")) from None
-        K.env_step_batch(self._p, self._law, self._axial, self._torsion, self._dims, self._state, self._surf, self._acc, self._ctrl,
-                         self._es, self._ep, a, self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
+        kernel = K.env_step_batch if self.num_threads == 1 else self._parallel_kernel()
+        kernel(self._p, self._law, self._axial, self._torsion, self._dims, self._state, self._surf, self._acc, self._ctrl,
+               self._es, self._ep, a, self._obs, self._terms, self._metrics, self._dbuf, self._out, self._codes)
         codes = self._codes
         if (codes < 0).any():
             bad = np.flatnonzero(codes < 0).tolist()
@@ -266,10 +297,10 @@ class DrillStringWellsVectorEnv(DrillStringVectorEnv):
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, render_mode: str | None = None,
                  well_ranges: Any = None, physics_cache: int = 4, well_pool: Any = None, well_pool_seed: int = 0,
-                 start_phases: int = 8, **kwargs: Any) -> None:
+                 start_phases: int = 8, num_threads: int = 1, **kwargs: Any) -> None:
         self._source_args = dict(well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
                                  well_pool_seed=well_pool_seed, start_phases=start_phases)
-        super().__init__(num_envs, max_episode_steps, render_mode, **kwargs)
+        super().__init__(num_envs, max_episode_steps, render_mode, num_threads, **kwargs)
 
     def _initial_physics(self) -> Physics:
         from .envs.wells_env import WellSource

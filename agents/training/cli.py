@@ -31,6 +31,17 @@ def positive_int(text: str) -> int:
     return v
 
 
+def numba_threads(text: str) -> int:
+    """``--numba-threads``: a positive integer up to numba's thread count (the batched env's ``num_threads``)."""
+    v = positive_int(text)
+    from drill_env.vector_env import check_num_threads
+
+    try:
+        return check_num_threads(v)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).replace("num_threads", "--numba-threads", 1)) from None
+
+
 def nonneg_int(text: str) -> int:
     try:
         v = int(text)

@@ -18,12 +18,13 @@ def _make_single(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
     return gym.make(env_id, **env_kwargs)
 
 
-def make_vec_env(kind: str, env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]) -> VecEnv:
-    """Training / evaluation VecEnv (``batched`` native adapter, or SB3 ``dummy`` / ``subproc``), seeded."""
+def make_vec_env(kind: str, env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any], num_threads: int = 1) -> VecEnv:
+    """Training / evaluation VecEnv (``batched`` native adapter on ``num_threads`` numba threads, or SB3
+    ``dummy`` / ``subproc``), seeded."""
     if kind == "batched":
         from drill_env.sb3 import make_sb3_vec_env
 
-        return make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, **env_kwargs)
+        return make_sb3_vec_env(env_id, num_envs=n_envs, seed=seed, num_threads=num_threads, **env_kwargs)
     fns = [partial(_make_single, env_id, dict(env_kwargs)) for _ in range(n_envs)]
     venv = DummyVecEnv(fns) if kind == "dummy" else SubprocVecEnv(fns)
     venv.seed(seed)
@@ -48,7 +49,7 @@ class ReseedOnReset(VecEnvWrapper):
 def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[VecEnv, VecEnv | None]:
     """(training env, evaluation env or None), both VecMonitor + VecNormalize when configured."""
     kw = cfg["env_kwargs"]
-    venv: VecEnv = VecMonitor(make_vec_env(cfg["vec_env"], cfg["env_id"], cfg["n_envs"], seed, kw))
+    venv: VecEnv = VecMonitor(make_vec_env(cfg["vec_env"], cfg["env_id"], cfg["n_envs"], seed, kw, cfg["numba_threads"]))
     norm = cfg["normalize"]
     if norm:
         venv = VecNormalize(venv, training=True, **norm)

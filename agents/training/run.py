@@ -36,12 +36,6 @@ def _set_threads(cfg: dict[str, Any]) -> None:
     import torch
 
     torch.set_num_threads(cfg["torch_threads"])
-    try:
-        import numba
-
-        numba.set_num_threads(max(1, min(cfg["numba_threads"], numba.config.NUMBA_NUM_THREADS)))
-    except (ImportError, ValueError):
-        pass
 
 
 def model_kwargs(cfg: dict[str, Any]) -> dict[str, Any]:

@@ -318,25 +318,44 @@ def env_step(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs
     return _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
 
 
-@njit(cache=True, parallel=True)
-def env_step_batch(p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
-    """One control interval of ``N`` environments in parallel, each with its own string (leading
-    axis ``N`` on every array but ``out``). Systems of different sizes share padded storage: row
-    ``i`` of ``axial`` / ``torsion`` holds system ``i``'s packed chain flattened (``M_ROWS × nodes``
-    values), of ``state`` / ``surf`` its state and rock surface, and ``dims[i]`` = (axial nodes,
-    torsion nodes, state length, surface length) says how much of each row is used. Each system runs
-    the floating-point operations of :func:`env_step` on C-contiguous views of its rows."""
-    n = state.shape[0]
+@njit(cache=True, inline="always")
+def _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+    """Row ``i`` of a batch (see :func:`env_step_batch`): its views, then :func:`_env_step_one`."""
     rows = ig.M_ROWS
-    for i in prange(n):
-        na = dims[i, 0]
-        nt = dims[i, 1]
-        ax = axial[i, : rows * na].reshape((rows, na))
-        to = torsion[i, : rows * nt].reshape((rows, nt))
-        codes[i] = _env_step_one(
-            p[i], law[i], ax, to, state[i, : dims[i, 2]], surf[i, : dims[i, 3]], acc[i], ctrl[i], es[i], ep[i],
-            action[i], obs[i], terms[i], metrics[i], dbuf[i], out,
-        )
+    na = dims[i, 0]
+    nt = dims[i, 1]
+    ax = axial[i, : rows * na].reshape((rows, na))
+    to = torsion[i, : rows * nt].reshape((rows, nt))
+    return _env_step_one(
+        p[i], law[i], ax, to, state[i, : dims[i, 2]], surf[i, : dims[i, 3]], acc[i], ctrl[i], es[i], ep[i],
+        action[i], obs[i], terms[i], metrics[i], dbuf[i], out,
+    )
+
+
+@njit(cache=True)
+def env_step_batch(p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out, codes):
+    """One control interval of ``N`` environments, one after the other on the calling thread, each with
+    its own string (leading axis ``N`` on every array but ``out``). Systems of different sizes share
+    padded storage: row ``i`` of ``axial`` / ``torsion`` holds system ``i``'s packed chain flattened
+    (``M_ROWS × nodes`` values), of ``state`` / ``surf`` its state and rock surface, and ``dims[i]`` =
+    (axial nodes, torsion nodes, state length, surface length) says how much of each row is used. Each
+    system runs the floating-point operations of :func:`env_step` on C-contiguous views of its rows.
+
+    The batched env's default: it starts no thread pool, so nothing spins next to PyTorch's threads
+    (see :func:`env_step_batch_parallel`)."""
+    for i in range(state.shape[0]):
+        codes[i] = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+
+
+@njit(cache=True, parallel=True)
+def env_step_batch_parallel(p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out,
+                            codes):
+    """:func:`env_step_batch` with the rows spread over numba's threads (``prange``; the batched env's
+    ``num_threads`` > 1). The same bits as the serial kernel. Next to a PyTorch learner on a loaded
+    machine, numba's and PyTorch's OpenMP threads wait for work by spinning and slow each other down
+    several times (benchmarks/bench_sb3.py), so this is opt-in."""
+    for i in prange(state.shape[0]):
+        codes[i] = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
 
 
 @njit(cache=True)
