@@ -178,7 +178,6 @@ class DrillStringVectorEnv(VectorEnv):
 
     def _reset_one(self, i: int, options):
         info = self._reset_sub(i, options)
-        self.sub_env_physics[i].add_noise(self._obs[i], self._rngs[i])
         self._elapsed[i] = 0
         return info
 
@@ -231,7 +230,7 @@ class DrillStringVectorEnv(VectorEnv):
             bad = np.flatnonzero(codes < 0).tolist()
             raise ValueError(f"actions of sub-environments {bad} are not finite (NaN or infinite values are not allowed); "
                              f"the batch is now inconsistent, reset it")
-        if self.physics.ecfg.obs_noise > 0.0:
+        if self.physics.noisy:  # the same for every sub-env's physics (one EnvConfig)
             for i, ph in enumerate(self.sub_env_physics):
                 ph.add_noise(self._obs[i], self._rngs[i], self._es[i])
         tm = self._terms

@@ -10,6 +10,7 @@ import pytest
 
 import drill_env
 from drill_env.config import load_config
+from drill_env.envs import kernel as K
 from drill_env.envs import spec
 from drill_env.wells import describe_config
 
@@ -111,22 +112,30 @@ def small_pool():
     return pool
 
 
-def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool):
+# the realism knobs drawn per episode (control_dt = 0.05 s)
+DRAWN = {"setpoint_latency_range": (0.0, 0.15), "telemetry_delay_range": (0.05, 0.25), "obs_noise_range": (0.0, 0.05)}
+KNOBS = ("setpoint_latency", "telemetry_delay", "obs_noise")
+
+
+@pytest.mark.parametrize("realism", [{}, DRAWN], ids=["fixed", "drawn"])
+def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool, realism):
     # sub-env i of the batch (different wells, padded storage, autoreset) = a single env seeded seed + i
     from drill_env.vector_env import DrillStringWellsVectorEnv
 
-    kw = dict(well_pool=small_pool, control_dt=0.05, drive="z_torque", max_episode_steps=40)
+    kw = dict(well_pool=small_pool, control_dt=0.05, drive="z_torque", max_episode_steps=40, **realism)
     n, steps = 3, 90
     venv = gym.make_vec(WELLS, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     assert isinstance(venv.unwrapped, DrillStringWellsVectorEnv)
     acts = np.random.default_rng(5).uniform(-1.2, 1.2, (steps, n, 2))
     obs, infos = venv.reset(seed=30)
     b_obs, b_rew, b_final, wells = [obs], [], [], set()
+    b_knobs = [[tuple(infos[q][i] for q in KNOBS) for i in range(n)]]
     for a in acts:
         obs, rew, te, tr, info = venv.step(a)
         b_obs.append(obs)
         b_rew.append(rew)
         b_final.append([info["final_obs"][i] if (te | tr)[i] else None for i in range(n)])
+        b_knobs.append([tuple(info["reset"][q][i] for q in KNOBS) if (te | tr)[i] else None for i in range(n)])
     wells = {int(k) for k in venv.unwrapped._dims[:, 0]}
     assert len(wells) >= 2  # strings of different sizes in one batch
     for i in range(n):
@@ -134,13 +143,42 @@ def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool):
         o, info = env.reset(seed=30 + i)
         assert info["well"]["source"] == "pool" and 0 <= info["well"]["pool_index"] < 3
         np.testing.assert_array_equal(o, b_obs[0][i])
+        assert tuple(info[q] for q in KNOBS) == b_knobs[0][i]
         for k, a in enumerate(acts[:, i]):
             o, r, te, tr, _ = env.step(a)
             assert r == b_rew[k][i]
             if te or tr:
                 np.testing.assert_array_equal(o, b_final[k][i])
-                o, _ = env.reset()
+                o, info = env.reset()
+                assert tuple(info[q] for q in KNOBS) == b_knobs[k + 1][i]
             np.testing.assert_array_equal(o, b_obs[k + 1][i])
+
+
+def test_drawn_knobs_stay_per_sub_env_on_a_shared_physics(small_pool):
+    # two sub-envs on one pooled well share its Physics (and its ep): each keeps its own episode's
+    # latency, delay and noise in its own env state, the shared parameters are not touched
+    kw = dict(well_pool=small_pool[:1], control_dt=0.05, **DRAWN)
+    venv = gym.make_vec(WELLS, num_envs=2, vectorization_mode="vector_entry_point", **kw).unwrapped
+    ph = venv.sub_env_physics[0]
+    assert venv.sub_env_physics[1] is ph
+    ep = ph.ep.copy()
+    _, infos = venv.reset(seed=4)
+    assert tuple(infos["telemetry_delay"]) != tuple(infos["telemetry_delay"][::-1])  # different draws
+    for i in range(2):
+        es = venv._es[i]
+        assert (es[K.X_LATENCY] * 0.05, es[K.X_DELAY] * 0.05, es[K.X_NOISE]) == pytest.approx(
+            (infos["setpoint_latency"][i], infos["telemetry_delay"][i], infos["obs_noise"][i]), abs=1e-12)
+        np.testing.assert_array_equal(venv._ep[i], ep)
+    np.testing.assert_array_equal(ph.ep, ep)
+    assert ep[K.E_LATENCY] == 3 and ep[K.E_DELAY] == 5 and venv._dbuf.shape[1] == 6
+    # the single env on the same well: the drawn values are reported, pinned values hold
+    env = gym.make(WELLS, **kw)
+    _, info = env.reset(seed=4)
+    assert (info["setpoint_latency"], info["telemetry_delay"], info["obs_noise"]) == \
+        (infos["setpoint_latency"][0], infos["telemetry_delay"][0], infos["obs_noise"][0])
+    _, info = env.reset(seed=5, options={"telemetry_delay": 0.1, "setpoint_latency": 0.0, "obs_noise": 0.01})
+    assert (info["setpoint_latency"], info["telemetry_delay"], info["obs_noise"]) == (0.0, 0.1, 0.01)
+    assert env.unwrapped.physics is env.unwrapped.source.physics_for(small_pool[0].config)
 
 
 def test_sb3_adapter_takes_the_wells_batch(small_pool):

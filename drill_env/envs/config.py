@@ -17,7 +17,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationIn
 
 from ..config import ConfigError, DrillConfig, _format_error, reject_bool
 
-__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "check_scenario_value", "whole_intervals"]
+__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "REALISM_KNOBS", "check_scenario_value",
+           "whole_intervals"]
 
 Range = tuple[float, float]
 
@@ -31,6 +32,11 @@ SCENARIO_LIMITS: dict[str, tuple[float, float]] = {
     "mu": (0.0, 5.0),
     "perturbation": (0.0, 10.0),
 }
+
+
+#: the realism knobs that may be drawn per episode (``<knob>_range``): whether each is a time, a whole
+#: number of control intervals (the other, ``obs_noise``, is a standard deviation in observation units)
+REALISM_KNOBS: dict[str, bool] = {"setpoint_latency": True, "telemetry_delay": True, "obs_noise": False}
 
 
 def _check_range(name: str, r: Range, lo: float, hi: float) -> None:
@@ -100,11 +106,25 @@ class EnvConfig(BaseModel):
     setpoint_latency: float = Field(
         0.0, ge=0, le=5.0,
         description="delay [s] with which the commanded set-points (speed and hook load) reach the top drive and the hook, "
-                    "a whole multiple of control_dt")
+                    "a whole multiple of control_dt (keep 0 with setpoint_latency_range)")
+    setpoint_latency_range: Range | None = Field(
+        None,
+        description="(low, high) [s]: the set-point latency is drawn anew at every reset, a whole number of control intervals "
+                    "uniform from low/control_dt to high/control_dt (each bound a whole multiple of control_dt, "
+                    "0 <= low <= high <= 5 s; None: setpoint_latency, fixed)")
     # ---- observations ----------------------------------------------------------------------
     downhole: bool = Field(True, description="include downhole (bit) signals in the observation")
-    obs_noise: float = Field(0.0, ge=0, le=1.0, description="std of Gaussian noise on measured entries [observation units]")
-    telemetry_delay: float = Field(0.0, ge=0, le=60.0, description="delay of the downhole entries [s], a multiple of control_dt")
+    obs_noise: float = Field(0.0, ge=0, le=1.0, description="std σ of Gaussian noise on measured entries [observation units] (keep 0 with obs_noise_range)")
+    obs_noise_range: Range | None = Field(
+        None,
+        description="(low, high) [observation units]: the noise's std is drawn anew at every reset, uniform in [low, high] "
+                    "(0 <= low <= high <= 1; None: obs_noise, fixed)")
+    telemetry_delay: float = Field(0.0, ge=0, le=60.0, description="delay of the downhole entries [s], a multiple of control_dt (keep 0 with telemetry_delay_range)")
+    telemetry_delay_range: Range | None = Field(
+        None,
+        description="(low, high) [s]: the telemetry delay is drawn anew at every reset, a whole number of control intervals "
+                    "uniform from low/control_dt to high/control_dt (each bound a whole multiple of control_dt, "
+                    "0 <= low <= high <= 60 s; None: telemetry_delay, fixed)")
     telemetry_period: float = Field(
         0.0, ge=0, le=60.0,
         description="the downhole entries are refreshed every telemetry_period [s] and held in between, a whole multiple of "
@@ -143,11 +163,35 @@ class EnvConfig(BaseModel):
         for name in ("setpoint_latency", "telemetry_delay", "telemetry_period"):
             hi = next(m.le for m in type(self).model_fields[name].metadata if hasattr(m, "le"))
             whole_intervals(name, getattr(self, name), self.control_dt, hi)
+        for name in REALISM_KNOBS:
+            self._check_realism_range(name)
         if self.rig == "imposed" and self.drive != "stiff":
             raise ValueError(f"drive = {self.drive!r} needs rig = 'top_drive' (valid with rig='imposed': 'stiff')")
         if self.config is not None and isinstance(self.config, str) and not Path(self.config).is_file():
             raise ValueError(f"config = {self.config!r}: no such YAML file")
         return self
+
+    def realism_limit(self, name: str) -> float:
+        """The upper limit of the realism knob ``name`` (its field's ``le``: 5 s, 60 s, 1)."""
+        return next(m.le for m in type(self).model_fields[name].metadata if hasattr(m, "le"))
+
+    def _check_realism_range(self, name: str) -> None:
+        """``<name>_range``: a (low, high) pair inside the knob's limits, whole multiples of control_dt for
+        a time, and not together with a non-zero ``name``."""
+        r = getattr(self, f"{name}_range")
+        if r is None:
+            return
+        hi = self.realism_limit(name)
+        _check_range(f"{name}_range", r, 0.0, hi)
+        cdt = self.control_dt
+        for bound in r if REALISM_KNOBS[name] else ():
+            k = round(bound / cdt)
+            if abs(k * cdt - bound) > 1e-9 * cdt:
+                raise ValueError(f"{name}_range = {r!r}: each bound must be a whole multiple of control_dt = {cdt:g} s, "
+                                 f"{bound!r} s is not (valid: k × {cdt:g} s with k = 0, 1, 2, … up to {hi:g} s)")
+        if getattr(self, name) != 0.0:
+            raise ValueError(f"{name}_range = {r!r} and {name} = {getattr(self, name)!r} cannot both be given: the range "
+                             f"draws {name} anew at every reset, {name} fixes it (keep {name} = 0 with a range)")
 
 
 def default_env_config() -> EnvConfig:

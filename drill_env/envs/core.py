@@ -20,13 +20,16 @@ from ..units import RPM
 from ..wells import describe_config, well_context
 from . import kernel as K
 from . import spec
-from .config import SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
+from .config import REALISM_KNOBS, SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
 from .spec import OBS_ADDED, OBS_HIGH, observation_names
 
-__all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "RESET_OPTION_KEYS", "strict_bool"]
+__all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "REALISM_KEYS", "RESET_OPTION_KEYS",
+           "strict_bool"]
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
-RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",)
+#: the realism knobs of an episode (fixed, or drawn with ``<knob>_range``), in the order they are drawn
+REALISM_KEYS = tuple(REALISM_KNOBS)
+RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",) + REALISM_KEYS
 #: warm-up end states kept per physics (:attr:`Physics.warm_cache`): a well pool's phases (up to 64) and
 #: their common warm-up, pinned scenarios
 WARM_CACHE_SIZE = 80
@@ -79,11 +82,11 @@ class Physics:
         self.n_steps = n
         # whole numbers of control intervals (EnvConfig has checked that they are)
         cdt = ecfg.control_dt
-        nd = whole_intervals("telemetry_delay", ecfg.telemetry_delay, cdt, math.inf)
-        self.delay = nd
-        self.latency = nl = whole_intervals("setpoint_latency", ecfg.setpoint_latency, cdt, math.inf)
+        self._realism_bounds(ecfg)
+        nd = self.delay
+        nl = self.latency
         self.telemetry_every = max(1, whole_intervals("telemetry_period", ecfg.telemetry_period, cdt, math.inf))
-        # the env state: the X_* slots, then the latency ring buffer (speed, surface WOB) of nl intervals
+        # the env state: the X_* slots, then the latency ring buffer (speed, surface WOB) of the largest latency
         self.es_size = K.X_SIZE + 2 * nl
         self.constants = c = t.constants  # the configuration's DerivedConstants (drill_env.constants)
         self.W_fs = c.W_fs
@@ -169,6 +172,23 @@ class Physics:
         #: end states of wholly pinned warm-ups (:meth:`reset_system`), most recent last
         self.warm_cache: OrderedDict[tuple, tuple] = OrderedDict()
 
+    def _realism_bounds(self, ecfg: EnvConfig) -> None:
+        """:attr:`realism`: per knob (:data:`REALISM_KEYS`) the (low, high) an episode's value lies in
+        (whole control intervals for the times; low = high = the scalar option without a range), whether
+        it is drawn, and the configured pair or scalar (for messages); :attr:`latency` and :attr:`delay`,
+        the largest (the buffers' sizes); :attr:`noisy`, whether normals are drawn for the noise."""
+        self.realism: dict[str, tuple[float, float, bool, Any]] = {}
+        for name, timed in REALISM_KNOBS.items():
+            r = getattr(ecfg, f"{name}_range")
+            given = getattr(ecfg, name) if r is None else r
+            lo, hi = (given, given) if r is None else r
+            if timed:
+                lo, hi = (whole_intervals(name, x, ecfg.control_dt, math.inf) for x in (lo, hi))
+            self.realism[name] = (lo, hi, r is not None, given)
+        self.latency = int(self.realism["setpoint_latency"][1])
+        self.delay = int(self.realism["telemetry_delay"][1])
+        self.noisy = self.realism["obs_noise"][1] > 0.0
+
     def description(self) -> dict[str, Any]:
         """:func:`drill_env.wells.describe_config` of the simulated configuration (computed once)."""
         if self._description is None:
@@ -182,7 +202,8 @@ class Physics:
 
     def check_options(self, options: Mapping[str, Any] | None) -> dict[str, Any]:
         """Validated ``reset`` options: known keys, numbers inside the same limits as the scenario
-        ranges of the constructor (:attr:`scenario_limits`), ``warmup`` a boolean (see :func:`strict_bool`)."""
+        ranges of the constructor (:attr:`scenario_limits`), ``warmup`` a boolean (see :func:`strict_bool`),
+        a realism knob (:data:`REALISM_KEYS`) inside its ``<knob>_range`` (see :meth:`_check_realism_option`)."""
         if options is None:
             return {}
         if not isinstance(options, Mapping):
@@ -200,6 +221,10 @@ class Physics:
                 x = float(v)
             except (TypeError, ValueError):
                 raise ValueError(f"reset option {k} = {v!r} must be a number") from None
+            if k in REALISM_KEYS:
+                self._check_realism_option(k, x)
+                out[k] = x
+                continue
             check_scenario_value(k, x, what="reset option", **self.scenario_limits[k])
             if k == "epsilon_mpa" and x > self.ecfg.epsilon_mpa_range[1]:
                 try:
@@ -208,6 +233,22 @@ class Physics:
                     raise ValueError(f"reset option epsilon_mpa = {x!r} MPa is a rock too stiff for dt: {exc}") from None
             out[k] = x
         return out
+
+    def _check_realism_option(self, name: str, x: float) -> None:
+        """A pinned realism knob: inside ``<name>_range`` (a time: a whole multiple of ``control_dt``),
+        or, without a range, the configured scalar (the buffers are sized for it); else ``ValueError``."""
+        _, _, drawn, given = self.realism[name]
+        timed = REALISM_KNOBS[name]
+        if drawn:
+            lo, hi = given
+            why = f"inside {name}_range = {given!r}"
+        else:
+            lo = hi = given
+            why = (f"without {name}_range only the configured {name} = {given:g}{' s' if timed else ''} can be pinned "
+                   f"(the buffers are sized for it): give {name}_range to vary it")
+        check_scenario_value(name, x, lo, hi, unit="s" if timed else "", why=why, what="reset option")
+        if timed:
+            whole_intervals(f"reset option {name}", x, self.ecfg.control_dt, hi)
 
     # ------------------------------------------------------------------ spaces
     def observation_space(self) -> spaces.Box:
@@ -240,7 +281,9 @@ class Physics:
     def reset_system(self, s: DrillSystem, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, rng: np.random.Generator,
                      options: Mapping[str, Any] | None, lift_ok: bool = False, phases: int = 1) -> dict[str, Any]:
         """Draw a scenario from ``rng`` (pinned by ``options``), simulate the warm-up, prime ``es``,
-        ``dbuf`` and write the first observation to ``obs``. Returns the scenario (for ``info``).
+        ``dbuf``, set the episode's set-point latency, telemetry delay and noise (drawn last, when their
+        ``*_range`` options are given: :meth:`_episode_realism`) and write the first observation, its
+        noise included, to ``obs``. Returns the reset ``info`` (scenario, realism knobs, warm-up).
         ``lift_ok``: a warm-up in which the bit leaves the rock goes on (a well whose operating point
         bounces) instead of being redrawn; ``terminate_on_bounce`` still stops it.
 
@@ -264,7 +307,7 @@ class Physics:
             draw = {k: float(opts[k]) for k in SCENARIO_KEYS}
             phase = int(rng.integers(phases)) if phases > 1 else 0
             st, status = self._cached_warmup(s, draw, lift_ok, phase, phases)
-            return self._start(s, es, obs, dbuf, draw, st, status, 0)
+            return self._start(s, es, obs, dbuf, draw, st, status, 0, rng, opts)
         for attempt in range(attempts):
             u = rng.random(5)
             draw = {k: lo + (hi - lo) * ui for k, (lo, hi), ui in zip(SCENARIO_KEYS, ranges, u)}
@@ -276,7 +319,7 @@ class Physics:
             st, status = self._warm_attempt(s, draw, lift_ok, last=attempt == attempts - 1 or not free)
             if status != "redraw":
                 break
-        return self._start(s, es, obs, dbuf, draw, st, status, attempt)
+        return self._start(s, es, obs, dbuf, draw, st, status, attempt, rng, opts)
 
     @staticmethod
     def _set_rock(s: DrillSystem, draw: Mapping[str, float]) -> None:
@@ -365,9 +408,10 @@ class Physics:
         return st, status
 
     def _start(self, s: DrillSystem, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, draw: dict[str, float], st: Any,
-               status: str, attempt: int) -> dict[str, Any]:
+               status: str, attempt: int, rng: np.random.Generator, opts: Mapping[str, Any]) -> dict[str, Any]:
         """Hand over to the configured drive after the warm-up, simulate the first interval, prime the
-        env state and the telemetry buffer, write the first observation; the reset ``info``."""
+        env state and the telemetry buffer, set the episode's realism knobs (:meth:`_episode_realism`,
+        the last draws of the reset), write the first observation with its noise; the reset ``info``."""
         n = self.n_steps
         stiff = self.stiff_gains
         omega = draw["rpm"] * RPM
@@ -399,9 +443,13 @@ class Physics:
         es[K.X_SIZE::2] = omega
         es[K.X_SIZE + 1::2] = wob
         es[K.X_CTX:K.X_CTX + K.N_CONTEXT] = self.context
+        z, realism = self._episode_realism(es, rng, opts)
         K.observe(s.state, s.na, s.nt, s.acc, es, self.ep, obs, dbuf)
+        if z is not None:
+            self._noise(obs, z, es[K.X_NOISE])
         return {
             "scenario": {k: float(draw[k]) for k in SCENARIO_KEYS},
+            **realism,
             "warmup_time": float(warm_time),
             "warmup_status": status,
             "warmup_attempts": attempt + 1,
@@ -409,23 +457,53 @@ class Physics:
             "well": dict(self.description()),
         }
 
+    def _episode_realism(self, es: np.ndarray, rng: np.random.Generator, opts: Mapping[str, Any]) -> tuple[np.ndarray | None, dict]:
+        """The realism knobs of an episode into ``es`` (``X_LATENCY``, ``X_DELAY`` in intervals,
+        ``X_NOISE``) and their values for ``info`` (seconds, σ). The random numbers, after every other
+        draw of the reset: first the normals of the first observation's noise (when :attr:`noisy`), then
+        for each knob with a range, in the order of :data:`REALISM_KEYS`, its value: a time as
+        ``integers(lo, hi + 1)`` control intervals, the noise ``uniform(lo, hi)``. A pinned knob (in
+        ``opts``) still takes its draw, so the stream does not depend on the pins."""
+        z = rng.standard_normal(self.measured.size) if self.noisy else None
+        cdt = self.ecfg.control_dt
+        value: dict[str, float] = {}
+        for name, timed in REALISM_KNOBS.items():
+            lo, hi, drawn, _ = self.realism[name]
+            if drawn:
+                x = int(rng.integers(lo, hi + 1)) if timed else float(rng.uniform(lo, hi))
+            else:
+                x = lo
+            if name in opts:
+                x = whole_intervals(name, opts[name], cdt, math.inf) if timed else float(opts[name])
+            value[name] = x
+        es[K.X_LATENCY] = value["setpoint_latency"]
+        es[K.X_DELAY] = value["telemetry_delay"]
+        es[K.X_NOISE] = value["obs_noise"]
+        info = {k: float(round(v * cdt, 12)) if REALISM_KNOBS[k] else float(v) for k, v in value.items()}
+        return z, info
+
     def downhole_fresh(self, es: np.ndarray) -> bool:
         """Whether the kernel refreshed the downhole entries in the interval just simulated (every
         ``telemetry_period``, counted from the reset; :func:`drill_env.envs.kernel._observe_one`)."""
         return int(es[K.X_STEPS]) % self.telemetry_every == 0
 
-    def add_noise(self, obs: np.ndarray, rng: np.random.Generator, es: np.ndarray | None = None) -> None:
-        """Add ``obs_noise`` to the measured entries. Between telemetry updates (``es`` given and
-        :meth:`downhole_fresh` false) the downhole entries hold the last update, its noise included,
-        and get none; the same normals are drawn either way (one per measured entry)."""
-        if self.ecfg.obs_noise > 0.0:
-            idx = self.measured
-            z = rng.standard_normal(idx.size)
-            if es is not None and self.telemetry_every > 1 and not self.downhole_fresh(es):
-                keep = self.measured_surface
-                idx = idx[keep]
-                z = z[keep]
-            obs[idx] = np.clip(obs[idx].astype(np.float64) + self.ecfg.obs_noise * z, -OBS_HIGH, OBS_HIGH)
+    def add_noise(self, obs: np.ndarray, rng: np.random.Generator, es: np.ndarray) -> None:
+        """Add the episode's noise (σ = ``es[X_NOISE]``: ``obs_noise``, or drawn from ``obs_noise_range``
+        at reset) to the measured entries of a step's observation, when :attr:`noisy`. Between telemetry
+        updates (:meth:`downhole_fresh` false) the downhole entries hold the last update, its noise
+        included, and get none; the same normals are drawn either way (one per measured entry). The
+        first observation of an episode gets its noise at reset (:meth:`reset_system`)."""
+        if self.noisy:
+            z = rng.standard_normal(self.measured.size)
+            if self.telemetry_every > 1 and not self.downhole_fresh(es):
+                self._noise(obs, z[self.measured_surface], es[K.X_NOISE], self.measured[self.measured_surface])
+            else:
+                self._noise(obs, z, es[K.X_NOISE])
+
+    def _noise(self, obs: np.ndarray, z: np.ndarray, sigma: float, idx: np.ndarray | None = None) -> None:
+        """``sigma z`` added to the entries ``idx`` of ``obs`` (default: every measured entry), clipped."""
+        idx = self.measured if idx is None else idx
+        obs[idx] = np.clip(obs[idx].astype(np.float64) + sigma * z, -OBS_HIGH, OBS_HIGH)
 
 
 def strict_bool(value: Any, name: str) -> bool:

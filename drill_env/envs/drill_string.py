@@ -281,7 +281,6 @@ class DrillStringEnv(gym.Env):
         s = self.system
         self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
         self._needs_reset = False
-        self.physics.add_noise(self._obs, self.np_random)
         if self._renderer is not None:
             self._renderer.clear()
             self._renderer.record(s, self._es)
@@ -308,7 +307,7 @@ class DrillStringEnv(gym.Env):
                           self._obs, self._terms, self._metrics, self._dbuf, self._out)
         if code < 0:
             raise ValueError(f"action {np.asarray(action).tolist()} is not finite (NaN or infinite values are not allowed)")
-        if self.physics.ecfg.obs_noise > 0.0:
+        if self.physics.noisy:
             self.physics.add_noise(self._obs, self.np_random, self._es)
         t = self._terms.tolist()
         m = self._metrics.tolist()

@@ -33,7 +33,7 @@ E_WEIGHT = 10  # buoyed string weight [N]: hook = weight - surface WOB
 E_CDT = 11  # control interval [s]
 E_EMA = 12  # EMA coefficient per interval, control_dt / tau
 E_DOWNHOLE = 13
-E_DELAY = 14  # telemetry delay [intervals]
+E_DELAY = 14  # the largest telemetry delay of an episode [intervals] (the telemetry buffer holds it; the episode's: X_DELAY)
 E_W_ROP = 15
 E_W_FLUCT = 16
 E_W_STUCK = 17
@@ -49,7 +49,7 @@ E_HIGH = 26  # observation bound
 E_BIT_AREA = 27  # π a^2 [m^2]
 E_W_OFF = 28  # weight of the fraction of the interval off bottom
 E_W_BACK = 29  # weight of the fraction of the interval turning backwards
-E_LATENCY = 30  # set-point latency [intervals]: the drive follows the commanded set-points this much later
+E_LATENCY = 30  # the largest set-point latency of an episode [intervals] (the latency buffer holds it; the episode's: X_LATENCY)
 E_TELEMETRY_EVERY = 31  # downhole entries refreshed every this many intervals (1: every interval)
 E_SIZE = 32
 
@@ -66,13 +66,18 @@ X_NOM_W = 8  # nominal surface WOB [N]
 X_ROP_NOM = 9  # steady ROP at the nominal set-points [m/s]
 X_DPTR = 10  # telemetry ring-buffer pointer
 X_STEPS = 11  # control intervals since reset
-X_DRV_OM = 12  # rig-speed set-point the top drive follows (X_SP_OM of E_LATENCY intervals earlier) [rad/s]
+X_DRV_OM = 12  # rig-speed set-point the top drive follows (X_SP_OM of X_LATENCY intervals earlier) [rad/s]
 X_DRV_W = 13  # surface WOB the hook applies [N]
 X_LPTR = 14  # latency ring-buffer pointer
-X_CTX = 15  # the well-context entries, already scaled (spec.CONTEXT_NAMES; constant per episode, set at reset)
+X_LATENCY = 15  # the episode's set-point latency L [intervals]: the drive follows the commanded set-points L later
+X_DELAY = 16  # the episode's telemetry delay D [intervals]: the downhole entries are those of D intervals ago
+X_NOISE = 17  # the episode's observation noise σ (added by the Python layer, drill_env.envs.core.Physics.add_noise)
+X_CTX = 18  # the well-context entries, already scaled (spec.CONTEXT_NAMES; constant per episode, set at reset)
 X_SIZE = X_CTX + len(spec.CONTEXT_NAMES)
-# then, with E_LATENCY = L > 0, the latency ring buffer: L pairs (speed, WOB) of commanded set-points
-# from X_SIZE on (slot X_SIZE + 2 X_LPTR holds the oldest); the env state has X_SIZE + 2 L entries
+# (X_LATENCY, X_DELAY, X_NOISE are set at reset: fixed by the options or drawn per episode)
+# then the latency ring buffer, sized for the largest latency E_LATENCY: with X_LATENCY = L > 0 its
+# first L pairs (speed, WOB) of commanded set-points from X_SIZE on (slot X_SIZE + 2 X_LPTR holds the
+# oldest); the env state has X_SIZE + 2 E_LATENCY entries
 
 # ---- reward terms, metrics and observations: names and order from the spec (drill_env.envs.spec) ------
 TERMS = spec.TERM_NAMES
@@ -119,7 +124,8 @@ def _clip(x, lo, hi):
 
 @njit(cache=True)
 def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
-    """Observation of the interval just simulated (``acc``); ``fill`` primes the telemetry buffer."""
+    """Observation of the interval just simulated (``acc``); ``fill`` primes the telemetry buffer (every
+    row). The buffer's ring is the first ``X_DELAY + 1`` rows of ``dbuf`` (it has rows for the largest delay)."""
     sc = state[2 * na + 2 * nt :]
     steps = acc[ig.A_STEPS]
     s_om = ep[E_S_OM]
@@ -167,11 +173,11 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
     for k in range(N_CONTEXT):
         obs[nc + k] = _clip(es[X_CTX + k], -hi, hi)
     if ep[E_DOWNHOLE] > 0.0:
-        nd = dbuf.shape[0]
+        nd = int(es[X_DELAY]) + 1
         ptr = int(es[X_DPTR])
         if fill:
             rows_lo = 0
-            rows_hi = nd
+            rows_hi = dbuf.shape[0]
         else:
             ptr = (ptr + 1) % nd
             rows_lo = ptr
@@ -228,8 +234,8 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     es[X_TGT_W] = tgt_w
     new_om = sp_om + _clip(tgt_om - sp_om, -ep[E_RATE_OM], ep[E_RATE_OM])
     new_w = sp_w + _clip(tgt_w - sp_w, -ep[E_RATE_W], ep[E_RATE_W])
-    # set-point latency: the drive and the hook get the commanded set-points of E_LATENCY intervals ago
-    nl = int(ep[E_LATENCY])
+    # set-point latency: the drive and the hook get the commanded set-points of X_LATENCY intervals ago
+    nl = int(es[X_LATENCY])
     if nl > 0:
         ptr = int(es[X_LPTR])
         j = X_SIZE + 2 * ptr
