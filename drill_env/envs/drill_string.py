@@ -98,6 +98,9 @@ class DrillStringEnv(gym.Env):
     matters. ``rig_speed_setpoint``, ``info["rig_rpm_setpoint"]`` and ``info["surface_wob_kn"]`` are
     the commanded set-points (what the controller knows it sent; the speed-deviation reward averages
     the commanded speed); the measured entries (``top_drive_speed``, ``hook_load_wob``, …) show the rig.
+    With ``setpoint_latency_range = (lo, hi)`` [s] (each bound a whole multiple of ``control_dt``,
+    0 ≤ lo ≤ hi ≤ 5 s) the latency is drawn anew at every reset: a whole number of control intervals,
+    uniform over ``lo/control_dt`` … ``hi/control_dt`` (see Starting state).
 
     ## Observation space
     ``Box(-10, 10, ({n_obs},), float32)`` ({n_surface} entries with ``downhole=False``); every entry is clipped to
@@ -119,13 +122,16 @@ class DrillStringEnv(gym.Env):
     collar sizes, bit, rock, damping, ``f1_hz``, ``f2_hz``, ``zeta_p``, …).
 
     Entries {downhole_entries} are present when ``downhole=True`` and are delayed by ``telemetry_delay`` (a
-    multiple of ``control_dt``; mud-pulse telemetry is seconds). With ``telemetry_period = P`` (a
+    multiple of ``control_dt``; mud-pulse telemetry is seconds; with ``telemetry_delay_range = (lo, hi)``
+    [s], bounds whole multiples of ``control_dt`` up to 60 s, drawn anew at every reset as the latency
+    is). With ``telemetry_period = P`` (a
     multiple of ``control_dt``; 0, the default, refreshes them every interval) they are sampled and held, as
     mud-pulse telemetry sends one frame every 0.5–2 s: at the reset and every P after it they
     become the values of the interval that ended ``telemetry_delay`` earlier (that interval's
     statistics, not the period's), and they hold them until the next update. With ``obs_noise = σ`` Gaussian
     noise of standard deviation σ (observation units) is added to the measured entries {measured_entries}
-    (held downhole entries keep the noise of their update).
+    (held downhole entries keep the noise of their update); with ``obs_noise_range = (lo, hi)``
+    (0 ≤ lo ≤ hi ≤ 1) σ is drawn anew at every reset, uniform in [lo, hi].
 
     ## Rewards
     Per interval, ``reward = Σ reward_*`` (each term is in ``info``):
@@ -169,6 +175,21 @@ class DrillStringEnv(gym.Env):
     ``ValueError`` names the option and its valid range. ``step`` before the first ``reset`` raises
     ``gymnasium.error.ResetNeeded``.
 
+    Domain randomisation of the realism knobs: with ``setpoint_latency_range``,
+    ``telemetry_delay_range`` or ``obs_noise_range`` the set-point latency, the telemetry delay or
+    the noise's σ is drawn from ``np_random`` at every reset (in this order, each knob with a range),
+    after every other draw of the reset (the well and the scenario, the start phase of a pooled well,
+    the normals of the first observation's noise): an env without these options gives the
+    trajectories it gave before, bit for bit, and one with them the same wells and scenarios for
+    the same seeds. The buffers are sized for the largest values; the
+    episode's values live in the env's own state. ``info["setpoint_latency"]``,
+    ``info["telemetry_delay"]`` (seconds) and ``info["obs_noise"]`` (σ) report the episode's values,
+    drawn or fixed. ``reset(options=...)`` pins them for one episode (the draw is still made, so the
+    random stream does not depend on the pin): a value inside the option's range (times: a whole
+    multiple of ``control_dt``), or, without a range, only the configured scalar (the buffers are
+    sized for it); otherwise ``ValueError`` says so. A range and a non-zero scalar of the same knob
+    are refused (``ConfigError``).
+
     ## Episode end
     Termination: none by default; the bit drills on through bit bouncing and backward rotation,
     which the reward prices (``reward_off_bottom``, ``reward_backward``). With
@@ -184,7 +205,8 @@ class DrillStringEnv(gym.Env):
     ``config`` (physics :class:`~drill_env.DrillConfig` or YAML), ``rig`` (``"top_drive"`` or the
     paper's ``"imposed"``), ``drive``, the drive gains, ``control_dt``, ``action_mode``, the bands and
     rate limits, ``setpoint_latency``, ``downhole``, ``obs_noise``, ``telemetry_delay``,
-    ``telemetry_period``, the reward weights, ``warmup`` and the scenario ranges, and
+    ``telemetry_period``, the per-episode ranges ``setpoint_latency_range``, ``telemetry_delay_range``
+    and ``obs_noise_range`` (default None: the scalar option applies), the reward weights, ``warmup`` and the scenario ranges, and
     ``render_mode`` (``"rgb_array"`` or ``"human"``).
 
     Drives (``drive=``), all run by the top drive at every 2 ms step:
@@ -204,6 +226,10 @@ class DrillStringEnv(gym.Env):
     soft_speed 0 %, soft_torque 0 % (interval index 0.12), z_torque 0 % (0.08).
 
     ## Version history
+    * v0 (after drill-env 0.3): options ``setpoint_latency_range``, ``telemetry_delay_range`` and
+      ``obs_noise_range`` (the knobs drawn per episode), reset options ``setpoint_latency``,
+      ``telemetry_delay`` and ``obs_noise``, and the episode's values in the reset ``info``. Without
+      the ranges every trajectory is unchanged, bit for bit.
     * v0 (drill-env 0.3, later): ``w_off_bottom`` and ``w_backward`` default to 5 (were 2), so that bouncing
       the bit for ROP does not pay.
     * v0 (drill-env 0.3): unilateral contact at the bit (the rock never pulls on the bit: a stuck bit

@@ -291,7 +291,8 @@ class DrillStringWellsEnv(DrillStringEnv):
     YAML path, a ``DrillConfig`` — the operating point is searched — or a
     :class:`drill_env.wells.Well`, with its own operating point) for that episode; the options of
     ``DrillString-v0`` (``rpm``, ``wob_kn``, ``epsilon_mpa``, ``mu``, ``perturbation``, ``warmup``)
-    override the well's values. ``info["well"]`` describes the well: ``length_m`` and the rest of
+    override the well's values, and ``setpoint_latency``, ``telemetry_delay``, ``obs_noise`` pin the
+    realism knobs as there (drawn per episode with their ``*_range`` options, reported in ``info``). ``info["well"]`` describes the well: ``length_m`` and the rest of
     :func:`drill_env.wells.describe_config` and ``Well.description``, ``regime``, ``rpm``,
     ``wob_kn``, ``perturbation`` and ``source`` (``"drawn"``, ``"pinned"`` or ``"option"``).
     ``env.unwrapped.physics`` is the physics of the current episode (its ``cfg`` the simulated
