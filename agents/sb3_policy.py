@@ -37,7 +37,7 @@ import numpy as np
 
 __all__ = ["TrainedPolicy", "load_policy", "find_model_files", "PolicyLoadError"]
 
-ALGOS = ("ppo", "sac")
+ALGOS = ("ppo", "sac", "recurrent_ppo")
 
 
 class PolicyLoadError(ValueError):
@@ -63,6 +63,14 @@ class TrainedPolicy:
     # positions of the model's observation entries in the env's observation, when the model was
     # trained on an older layout (drill-env 0.1 had no off-bottom entry); None: the same layout
     obs_index: np.ndarray | None = None
+    #: observations the network sees at once (``frame_stack`` of the training run; 1: the current one)
+    frame_stack: int = 1
+    _frames: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def obs_dim(self) -> int:
+        """Entries of one observation the model reads (its input is ``frame_stack`` of them)."""
+        return self.model.observation_space.shape[0] // self.frame_stack
 
     @property
     def normalizes(self) -> bool:
@@ -77,7 +85,7 @@ class TrainedPolicy:
     def normalize_obs(self, obs: np.ndarray) -> np.ndarray:
         """Raw observation(s) → what the network saw in training (float32)."""
         obs = np.asarray(obs, dtype=np.float32)
-        n = self.model.observation_space.shape[0]
+        n = self.obs_dim
         if self.obs_index is not None and obs.ndim <= 2 and obs.shape[-1] > n:
             obs = obs[..., self.obs_index]
         if obs.shape[-1:] != (n,) or obs.ndim > 2:
@@ -89,15 +97,39 @@ class TrainedPolicy:
 
     def predict(self, obs: np.ndarray, state: tuple[np.ndarray, ...] | None = None, episode_start: np.ndarray | None = None,
                 deterministic: bool = True) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
-        """SB3's ``predict`` on raw env observations: ``(action, state)``; action in [-1, 1]."""
-        return self.model.predict(self.normalize_obs(obs), state=state, episode_start=episode_start, deterministic=deterministic)
+        """SB3's ``predict`` on raw env observations: ``(action, state)``; action in [-1, 1].
+
+        ``state`` is the LSTM state of a recurrent model (``None`` at the start, then what the last call
+        returned) and ``episode_start`` (a boolean per row) marks rows whose episode starts: they
+        restart their LSTM state and their frame stack, as in training. A frame-stacked model keeps
+        its last observations here; call once per env step."""
+        x = self.normalize_obs(obs)
+        if self.frame_stack > 1:
+            x = self._stack(x, episode_start)
+        return self.model.predict(x, state=state, episode_start=episode_start, deterministic=deterministic)
+
+    def _stack(self, x: np.ndarray, episode_start: np.ndarray | None) -> np.ndarray:
+        """SB3's ``VecFrameStack`` on normalised observations: the oldest frame first, zeros before the episode's first."""
+        single = x.ndim == 1
+        rows = x.reshape(1, -1) if single else x
+        n, d = rows.shape
+        f = self._frames
+        if f is None or f.shape[0] != n:
+            f = self._frames = np.zeros((n, self.frame_stack * d), np.float32)
+        else:
+            f[:, :-d] = f[:, d:].copy()
+        if episode_start is not None:
+            f[np.asarray(episode_start, bool).reshape(-1)] = 0.0
+        f[:, -d:] = rows
+        return f[0].copy() if single else f.copy()
 
     def __call__(self, obs) -> np.ndarray:
         """Deterministic action(s) for raw observation(s)."""
         return self.predict(obs)[0]
 
     def reset(self) -> None:
-        """Start of an episode (the MLP policies are stateless: nothing to reset)."""
+        """Start of an episode: the frame stack is cleared (the LSTM state is the caller's ``state``)."""
+        self._frames = None
 
     def fit_env(self, env: Any) -> None:
         """Feed the model from ``env`` (another env id or well than its training env): find its
@@ -105,7 +137,7 @@ class TrainedPolicy:
         :class:`PolicyLoadError` says what does not fit."""
         base = getattr(env, "unwrapped", env)
         now = list(getattr(base, "obs_names", None) or [])
-        n = self.model.observation_space.shape[0]
+        n = self.obs_dim
         zp = Path(self.model_path)
         if not now:
             if env.observation_space.shape != (n,):
@@ -216,6 +248,8 @@ def _algo_from_zip(zp: Path) -> str | None:
     except (OSError, KeyError, ValueError, zipfile.BadZipFile):
         return None
     mod = str((data.get("policy_class") or {}).get("__module__", ""))
+    if "recurrent" in mod:  # sb3_contrib.common.recurrent.policies
+        return "recurrent_ppo"
     for a in ALGOS:
         if f".{a}." in mod or mod.endswith(f".{a}"):
             return a
@@ -244,7 +278,7 @@ def _load_stats(p: Path) -> dict[str, Any]:
 def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") -> TrainedPolicy:
     """Load a trained model and the VecNormalize statistics saved with it (applied frozen).
 
-    ``algo`` ("ppo" or "sac") is read from the run's ``config.yaml`` (or the zip) when not given; a
+    ``algo`` ("ppo", "sac" or "recurrent_ppo") is read from the run's ``config.yaml`` (or the zip) when not given; a
     given one that contradicts the run's raises :class:`PolicyLoadError`, as does a run trained with
     normalisation whose statistics file is missing.
     """
@@ -258,29 +292,33 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
             raise PolicyLoadError(f"{zp}: trained with {cfg_algo!r}, not {algo!r}")
     algo = algo or cfg_algo or _algo_from_zip(zp)
     if algo not in ALGOS:
-        raise PolicyLoadError(f"{zp}: cannot tell the algorithm (no config.yaml); pass algo='ppo' or 'sac'")
+        raise PolicyLoadError(f"{zp}: cannot tell the algorithm (no config.yaml); pass algo= one of {', '.join(ALGOS)}")
     norm_cfg = cfg.get("normalize")
     if stats_path is None and norm_cfg and (norm_cfg is True or (isinstance(norm_cfg, dict) and norm_cfg.get("norm_obs", True))):
         raise PolicyLoadError(f"{zp}: trained with observation normalisation but its statistics file is missing "
                               f"(expected beside the model, e.g. vecnormalize.pkl / {zp.stem}_vecnormalize.pkl)")
-    from stable_baselines3 import PPO, SAC
+    from agents.training.config import algo_class
 
-    cls = {"ppo": PPO, "sac": SAC}[algo]
+    cls = algo_class(algo)
     # schedules are not needed for inference (and may not unpickle elsewhere)
     custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
     try:
         model = cls.load(str(zp), device=device, custom_objects=custom)
     except Exception as exc:
-        raise PolicyLoadError(f"{zp}: cannot load as {algo.upper()} ({type(exc).__name__}: {exc})") from None
+        raise PolicyLoadError(f"{zp}: cannot load as {algo} ({type(exc).__name__}: {exc})") from None
     env_id = cfg.get("env_id") or "DrillString-v0"
     env_kwargs = dict(cfg.get("env_kwargs") or {})
     name = f"{algo}:{str(path).rstrip('/')}"
     pol = TrainedPolicy(model=model, algo=algo, env_id=env_id, env_kwargs=env_kwargs, name=name, model_path=str(zp),
                         stats_path=None if stats_path is None else str(stats_path), config=cfg)
-    pol.obs_index = _observation_index(cfg, env_kwargs, model.observation_space.shape[0], zp)
+    k = int(cfg.get("frame_stack") or 1)
+    if k < 1 or model.observation_space.shape[0] % k:
+        raise PolicyLoadError(f"{zp}: frame_stack = {k} does not divide the model's observation ({model.observation_space.shape[0]},)")
+    pol.frame_stack = k
+    pol.obs_index = _observation_index(cfg, env_kwargs, pol.obs_dim, zp)
     if stats_path is not None:
         st = _load_stats(stats_path)
-        n = model.observation_space.shape[0]
+        n = pol.obs_dim
         if st["mean"].shape != (n,):
             raise PolicyLoadError(f"{stats_path}: statistics of shape {st['mean'].shape} do not fit the model's observation ({n},)")
         if st["norm_obs"]:

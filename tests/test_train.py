@@ -31,6 +31,7 @@ ENV_KW = {"max_episode_steps": 100, "warmup_max": 30.0}
 TINY = {
     "ppo": ["n_steps=64", "batch_size=64", "n_epochs=2", "policy_kwargs=dict(net_arch=[16])"],
     "sac": ["learning_starts=128", "batch_size=32", "buffer_size=4000", "policy_kwargs=dict(net_arch=[16])"],
+    "recurrent_ppo": ["n_steps=64", "batch_size=64", "n_epochs=2", "policy_kwargs=dict(lstm_hidden_size=8, net_arch=[16])"],
 }
 
 
@@ -104,6 +105,57 @@ def test_tiny_run_saves_loads_evaluates(tmp_path, algo):
     batch = np.zeros((3, 24), np.float32)  # today's layout: 19 entries and the well context
     assert final.predict(batch)[0].shape == (3, 2)
     pol.reset()
+
+
+def _sb3_actions(out: Path, frame_stack: int, seeds: int = 2, steps: int = 30) -> tuple[np.ndarray, np.ndarray]:
+    """Actions of the loaded policy (``load_policy`` on raw observations, through ``agents``' rollout
+    interface) and of the SB3 model on SB3's own VecNormalize + VecFrameStack of the same env."""
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecFrameStack, VecNormalize
+
+    pol = load_policy(out / "model.zip")
+    ours, theirs = [], []
+    for seed in range(seeds):
+        venv = VecNormalize.load(str(out / "vecnormalize.pkl"), DummyVecEnv([lambda: gym.make(LUMPED, **ENV_KW)]))
+        venv.training = False
+        venv = VecFrameStack(venv, frame_stack) if frame_stack > 1 else venv
+        venv.seed(seed)
+        o_sb3 = venv.reset()
+        env = gym.make(LUMPED, **ENV_KW)
+        o, _ = env.reset(seed=seed)
+        pol.reset()
+        st_a = st_b = None
+        start = np.ones(1, bool)
+        for _ in range(steps):
+            a, st_a = pol.predict(o, state=st_a, episode_start=start, deterministic=True)
+            b, st_b = pol.model.predict(o_sb3, state=st_b, episode_start=start, deterministic=True)
+            ours.append(a.copy())
+            theirs.append(b[0].copy())
+            start = np.zeros(1, bool)
+            o, *_ = env.step(a)
+            o_sb3, *_ = venv.step(b)
+    return np.array(ours), np.array(theirs)
+
+
+@pytest.mark.parametrize("algo,stack", [("ppo", 3), ("recurrent_ppo", 1)])
+def test_frame_stacked_and_recurrent_policies_act_as_in_training(tmp_path, algo, stack):
+    out = tmp_path / algo
+    extra = ["frame_stack=3"] if stack > 1 else []
+    args = tiny_args(algo, out, 256, "--eval-freq", "0")
+    i = args.index("--hyperparams") + 1
+    args[i:i] = extra
+    assert train.main(args) == 0
+    cfg = yaml.safe_load((out / "config.yaml").read_text())
+    assert cfg["frame_stack"] == (stack if stack > 1 else None) and cfg["algo"] == algo
+    pol = load_policy(out)
+    assert pol.algo == algo and pol.frame_stack == stack and pol.obs_dim == 24
+    assert pol.model.observation_space.shape == (24 * stack,)
+    ours, theirs = _sb3_actions(out, stack)
+    np.testing.assert_allclose(ours, theirs, rtol=1e-5, atol=1e-5)
+    assert np.ptp(ours, axis=0).max() > 1e-3  # the actions change along the episode: the comparison can fail
+    # resumed, the stack / LSTM settings come back from config.yaml
+    assert train.main(["--resume", str(out), "--total-timesteps", "512", "--no-progress-bar"]) == 0
+    assert saved_timesteps(out / "model.zip") == 512
 
 
 def test_resume_continues_step_count(tmp_path):
@@ -323,11 +375,12 @@ def test_safe_parsing_of_zoo_strings():
 @pytest.mark.parametrize("path", sorted((ROOT / "configs" / "train").glob("*.yaml")), ids=lambda p: p.name)
 def test_shipped_configs_are_valid(path):
     data = yaml.safe_load(path.read_text())
-    algo = "sac" if "sac" in path.stem else "ppo"
+    algo = next(a for a in ("recurrent_ppo", "sac", "ppo") if a in path.stem)
     assert data, path
     for env_id, section in data.items():
         sec = train.validate_section(algo, section, f"{path.name}:{env_id}")
-        assert sec["n_timesteps"] >= 1 and sec["n_envs"] >= 1 and sec["policy"] == "MlpPolicy"
+        assert sec["n_timesteps"] >= 1 and sec["n_envs"] >= 1
+        assert sec["policy"] == ("MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy")
         check_env_kwargs(env_id, sec.get("env_kwargs") or {})
 
 

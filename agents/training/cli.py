@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from .checkpoints import latest_checkpoint
-from .config import DEFAULT_FINAL_EVAL_EPISODES, EVAL_SEED, FINAL_EVAL_SEED, load_run_config, resolve_config, versions, write_config
+from .config import ALGOS, DEFAULT_FINAL_EVAL_EPISODES, EVAL_SEED, FINAL_EVAL_SEED, load_run_config, resolve_config, versions, write_config
 from .zoo import TorchName, UsageError, parse_python_literal
 
 __all__ = ["hyperparam", "json_mapping", "new_run", "nonneg_int", "output_dir_problem", "positive_float", "positive_int",
@@ -145,7 +145,7 @@ def new_run(args: argparse.Namespace, command: list[str]) -> tuple[dict[str, Any
     """(configuration, run folder) of a new run: the resolved configuration, checked before anything is
     built, written to the new run folder's config.yaml (with the versions and the ``command``)."""
     if args.algo is None:
-        raise UsageError("--algo is required (ppo or sac), unless --resume")
+        raise UsageError(f"--algo is required ({', '.join(ALGOS)}), unless --resume")
     args.seed = 0 if args.seed is None else args.seed
     args.vec_env = args.vec_env or "batched"
     args.eval_seed = EVAL_SEED if args.eval_seed is None else args.eval_seed

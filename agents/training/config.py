@@ -38,7 +38,9 @@ __all__ = [
 ]
 
 REPO_ROOT = Path(__file__).resolve().parents[2]  # configs/train/ and the git checkout
-ALGOS = ("ppo", "sac")
+ALGOS = ("ppo", "sac", "recurrent_ppo")
+#: the policy of each algorithm (the observation is a vector); RecurrentPPO's has an LSTM
+POLICIES = {"ppo": ("MlpPolicy",), "sac": ("MlpPolicy",), "recurrent_ppo": ("MlpLstmPolicy",)}
 VEC_ENVS = ("batched", "dummy", "subproc")
 DEFAULT_ENV_ID = "DrillString-v0"
 EVAL_SEED = 5_000  # EvalCallback scenarios (model selection): sub-env i is seeded EVAL_SEED + i
@@ -47,7 +49,7 @@ DEFAULT_FINAL_EVAL_EPISODES = 20
 CHECKPOINT_PREFIX = "model"
 
 # rl-zoo3 keys that are not constructor arguments of the algorithm
-ZOO_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "policy_kwargs", "env_kwargs")
+ZOO_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "policy_kwargs", "env_kwargs", "frame_stack")
 # constructor arguments that the YAML may not set (the CLI sets them, or they take Python objects)
 RESERVED: dict[str, str | None] = {
     "self": None,
@@ -67,6 +69,10 @@ NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma",
 
 
 def algo_class(algo: str) -> type:
+    if algo == "recurrent_ppo":
+        from sb3_contrib import RecurrentPPO
+
+        return RecurrentPPO
     from stable_baselines3 import PPO, SAC
 
     return {"ppo": PPO, "sac": SAC}[algo]
@@ -163,10 +169,15 @@ def _positive_int(key: str) -> BeforeValidator:
     return BeforeValidator(check)
 
 
-def _policy(value: Any) -> str:
-    if value not in ("MlpPolicy",):
-        raise UsageError(f"policy = {value!r} is not supported (valid: 'MlpPolicy'; the observation is a vector)")
-    return value
+def _policy(algo: str) -> BeforeValidator:
+    def check(value: Any) -> str:
+        valid = POLICIES[algo]
+        if value not in valid:
+            raise UsageError(f"policy = {value!r} is not supported for {algo} (valid: {', '.join(map(repr, valid))}; the observation "
+                             f"is a vector)")
+        return value
+
+    return BeforeValidator(check)
 
 
 def _normalize(value: Any) -> dict[str, Any] | bool:
@@ -221,7 +232,9 @@ def section_model(algo: str) -> type[BaseModel]:
     fields: dict[str, Any] = {
         "n_timesteps": (Annotated[int, _positive_int("n_timesteps")], None),
         "n_envs": (Annotated[int, _positive_int("n_envs")], None),
-        "policy": (Annotated[str, BeforeValidator(_policy)], None),
+        "policy": (Annotated[str, _policy(algo)], None),
+        # rl-zoo3's frame_stack: the policy sees the last k observations (VecFrameStack over VecNormalize)
+        "frame_stack": (Annotated[int, _positive_int("frame_stack")], None),
         "normalize": (Annotated[Any, BeforeValidator(_normalize)], None),
         "env_kwargs": (Annotated[dict[str, Any], _mapping("env_kwargs", "a mapping")], None),
     }
@@ -366,7 +379,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         raise UsageError(f"no total timesteps: set n_timesteps in {cfg_path} or pass --total-timesteps")
     n_envs = args.n_envs or section.pop("n_envs", None) or 1
     section.pop("n_envs", None)
-    policy = section.pop("policy", "MlpPolicy")
+    policy = section.pop("policy", POLICIES[algo][0])
+    frame_stack = section.pop("frame_stack", None)
     normalize = section.pop("normalize", False)
     if normalize and "gamma" in section and "gamma" not in normalize:
         normalize = dict(normalize, gamma=section["gamma"])  # as rl-zoo3: reward normalisation uses the algorithm's gamma
@@ -384,6 +398,7 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         "n_envs": int(n_envs),
         "vec_env": args.vec_env,
         "policy": policy,
+        "frame_stack": int(frame_stack) if frame_stack and frame_stack > 1 else None,
         "normalize": plain(normalize) if normalize else False,
         "policy_kwargs": policy_kwargs,
         "hyperparams": section,
@@ -409,6 +424,8 @@ def zoo_section(resolved: dict[str, Any]) -> dict[str, Any]:
     sec: dict[str, Any] = {"n_timesteps": resolved["total_timesteps"], "n_envs": resolved["n_envs"], "policy": resolved["policy"]}
     norm = resolved["normalize"]
     sec["normalize"] = False if not norm else to_zoo_string({k: v for k, v in norm.items() if k != "gamma"})
+    if resolved.get("frame_stack"):
+        sec["frame_stack"] = resolved["frame_stack"]
     if resolved.get("policy_kwargs"):
         sec["policy_kwargs"] = to_zoo_string(resolved["policy_kwargs"])
     if resolved.get("env_kwargs"):

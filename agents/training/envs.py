@@ -7,9 +7,9 @@ from functools import partial
 from typing import Any
 
 import gymnasium as gym
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecEnvWrapper, VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecEnvWrapper, VecFrameStack, VecMonitor, VecNormalize
 
-__all__ = ["ReseedOnReset", "build_envs", "make_vec_env"]
+__all__ = ["ReseedOnReset", "build_envs", "make_vec_env", "stack_frames"]
 
 
 def _make_single(env_id: str, env_kwargs: dict[str, Any]) -> gym.Env:
@@ -46,8 +46,16 @@ class ReseedOnReset(VecEnvWrapper):
         return self.venv.step_wait()
 
 
+def stack_frames(cfg: dict[str, Any], venv: VecEnv) -> VecEnv:
+    """``VecFrameStack`` of the configured ``frame_stack`` over ``venv`` (rl-zoo3's order: over the
+    normalisation, so each frame is normalised with the statistics of one observation); else ``venv``."""
+    k = cfg.get("frame_stack")
+    return VecFrameStack(venv, k) if k else venv
+
+
 def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[VecEnv, VecEnv | None]:
-    """(training env, evaluation env or None), both VecMonitor + VecNormalize when configured."""
+    """(training env, evaluation env or None), both VecMonitor + VecNormalize when configured, then
+    VecFrameStack when ``frame_stack`` is set."""
     kw = cfg["env_kwargs"]
     venv: VecEnv = VecMonitor(make_vec_env(cfg["vec_env"], cfg["env_id"], cfg["n_envs"], seed, kw, cfg["numba_threads"]))
     norm = cfg["normalize"]
@@ -62,4 +70,5 @@ def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[V
         if norm:
             ev = VecNormalize(ev, training=False, norm_obs=norm.get("norm_obs", True), norm_reward=False,
                               clip_obs=norm.get("clip_obs", 10.0), epsilon=norm.get("epsilon", 1e-8))
-    return venv, ev
+        ev = stack_frames(cfg, ev)
+    return stack_frames(cfg, venv), ev

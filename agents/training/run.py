@@ -55,12 +55,16 @@ def _restore(cfg: dict[str, Any], run_dir: Path, venv: Any, start_steps: int, se
     """(model, training env) restored from the checkpoint at ``start_steps``."""
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from .envs import stack_frames
+
     p = checkpoint_paths(run_dir / "checkpoints", start_steps)
     if cfg["normalize"]:
         if not p["vecnormalize"].is_file():
             raise UsageError(f"--resume: {p['vecnormalize']} is missing (statistics of the checkpoint at {start_steps} steps)")
-        venv = VecNormalize.load(str(p["vecnormalize"]), venv.venv)
+        norm = venv.venv if cfg.get("frame_stack") else venv  # VecFrameStack(VecNormalize(VecMonitor(...)))
+        venv = VecNormalize.load(str(p["vecnormalize"]), norm.venv)
         venv.training = True
+        venv = stack_frames(cfg, venv)
     custom = {k: build_schedule(v) for k, v in cfg["hyperparams"].items() if k in SCHEDULE_KEYS}
     if "learning_rate" in custom:
         custom["lr_schedule"] = custom["learning_rate"]
