@@ -62,7 +62,7 @@ from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, control
                        resolve_controllers)
 from .evaluation import stats
 
-__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "NoContext", "ABLATED_SUFFIX", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -189,6 +189,42 @@ class _Recorder:
         return a, st
 
 
+class NoContext:
+    """A trained model that does not see the well: the well-context entries of every observation are
+    replaced by their means over the model's training (what its normalisation statistics recorded), so
+    they carry nothing about the well at hand. The drop of its return against the model's, on the same
+    episodes, is what the context is worth to it (an ablation at evaluation time, no retraining)."""
+
+    def __init__(self, policy: Any, env: Any) -> None:
+        from drill_env.envs.spec import CONTEXT_NAMES
+
+        self.policy = policy
+        names = list(getattr(getattr(env, "unwrapped", env), "obs_names", None) or [])
+        if policy.obs_mean is None or not names:
+            raise ValueError(f"{policy.name}: --ablate-context needs a model trained with observation normalisation on an env "
+                             f"that names its observation entries")
+        model_names = names if policy.obs_index is None else [names[i] for i in policy.obs_index]
+        self.index = np.array([names.index(c) for c in CONTEXT_NAMES], dtype=np.intp)
+        self.values = np.array([policy.obs_mean[model_names.index(c)] for c in CONTEXT_NAMES], dtype=np.float32)
+        self.name = policy.name + ABLATED_SUFFIX
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        obs = np.array(observation, dtype=np.float32)
+        obs[..., self.index] = self.values
+        return self.policy.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+
+
+#: ``--ablate-context``: a model that sees the training mean of the well context instead of the well's
+ABLATED_SUFFIX = " [no well context]"
+
+
+def _ablated_entry(e: Entry) -> Entry:
+    return dataclasses.replace(e, name=e.name + ABLATED_SUFFIX, make=lambda env: NoContext(e.make(env), env), kind="ablation")
+
+
 #: the simple rules a trained model is checked against (``--rules``): its own drive at the nominal
 #: set-points, its drive with its mean action as a fixed set-point shift, and the best classical
 #: controller (z_torque_backoff) with its weight-on-bit backed off to the band's edge
@@ -196,7 +232,8 @@ RULE_SUFFIXES = (" [drive, zero action]", " [drive, its mean action]")
 EDGE_RULE = "z_torque_wob_edge"
 
 
-def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos: Sequence[str | None], rules: bool = False) -> list[Entry]:
+def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos: Sequence[str | None], rules: bool = False,
+             ablate_context: bool = False) -> list[Entry]:
     tune = _tune_kwargs(g)
     out = [controller_entry(c, g.env_id, g.env_kwargs, tune) for c in controllers]
     if rules and models:
@@ -204,7 +241,8 @@ def _entries(g: Group, controllers: Sequence[str], models: Sequence[str], algos:
 
         band = float(g.env_kwargs.get("wob_band_kn", EnvConfig.model_fields["wob_band_kn"].default))
         out.append(dataclasses.replace(controller_entry("z_torque", g.env_id, g.env_kwargs, tune, wob_offset_kn=-band), name=EDGE_RULE))
-    return out + [model_entry(path, algo, g.env_id, g.env_kwargs) for path, algo in zip(models, algos)]
+    trained = [model_entry(path, algo, g.env_id, g.env_kwargs) for path, algo in zip(models, algos)]
+    return out + trained + ([_ablated_entry(e) for e in trained] if ablate_context else [])
 
 
 def _recording(e: Entry) -> tuple[Entry, list[_Recorder]]:
@@ -241,25 +279,26 @@ def _merge(evs: Sequence[Evaluation], settle: float) -> Evaluation:
 
 def run_suite(groups: Sequence[Group], controllers: Sequence[str], models: Sequence[str] = (), algos: Sequence[str | None] = (),
               episodes: int = DEFAULT_EPISODES, seed_offset: int = 0, settle: float = DEFAULT_SETTLE,
-              progress: bool = True, rules: bool = False) -> dict[str, Evaluation]:
+              progress: bool = True, rules: bool = False, ablate_context: bool = False) -> dict[str, Evaluation]:
     """:func:`agents.evaluate.evaluate` of every policy on every group (one policy at a time, merged
     per group: the same seeds, so paired). ``rules``: each model is followed by the simple rules it
     must beat before it is credited with learning (:data:`RULE_SUFFIXES`: its drive with zero
     action, and with the model's mean action in that group as a fixed set-point shift), and the
-    classical entries gain :data:`EDGE_RULE` (Z-torque with the weight-on-bit at the band's lower edge)."""
+    classical entries gain :data:`EDGE_RULE` (Z-torque with the weight-on-bit at the band's lower edge).
+    ``ablate_context``: each model also runs without its well context (:class:`NoContext`)."""
     if episodes < 1 or seed_offset < 0 or seed_offset + episodes > SEED_BLOCK:
         raise ValueError(f"episodes = {episodes}, seed_offset = {seed_offset}: need episodes >= 1, seed_offset >= 0 and "
                          f"seed_offset + episodes <= {SEED_BLOCK} (the seed block of a group)")
     algos = list(algos) if algos else [None] * len(models)
     from tqdm import tqdm
 
-    n_pol = len(controllers) + len(models) + (1 + 2 * len(models) if rules and models else 0)
+    n_pol = len(controllers) + len(models) * (2 if ablate_context else 1) + (1 + 2 * len(models) if rules and models else 0)
     bar = tqdm(total=len(groups) * n_pol, desc="benchmark", unit="policy", file=sys.stderr, disable=not progress)
     out = {}
     try:
         for g in groups:
             evs = []
-            for e in _entries(g, controllers, models, algos, rules):
+            for e in _entries(g, controllers, models, algos, rules, ablate_context):
                 rec = rules and e.kind == "model"
                 run, made = _recording(e) if rec else (e, [])
                 todo = [run]
@@ -567,6 +606,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rules", action="store_true",
                    help="check each --model against simple rules on the same episodes: its drive with zero action, its drive "
                         "with the model's mean action as a fixed set-point shift, and Z-torque with the WOB at the band's edge")
+    p.add_argument("--ablate-context", action="store_true",
+                   help="also run each --model with the well-context entries of its observation fixed at their training means "
+                        "(the name gets ' [no well context]'): whether the model uses the context")
     p.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help="episodes per policy and group")
     p.add_argument("--seed-offset", type=int, default=0, help=f"shift every group's seeds (0 <= offset, offset + episodes <= {SEED_BLOCK})")
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {groups: {group: {policy: {...}}}, leaderboard, suite}")
@@ -707,7 +749,7 @@ def main(argv: Iterable[str] | None = None) -> int:
     algos = a.algo if len(a.algo) == len(a.model) else [a.algo[0] if a.algo else None] * len(a.model)
     try:
         evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress,
-                        rules=a.rules)
+                        rules=a.rules, ablate_context=a.ablate_context)
     except (ValueError, TypeError, FileNotFoundError, RuntimeError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

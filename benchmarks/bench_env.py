@@ -4,7 +4,8 @@ interval (0.01 s), resets (with their warm-up) included.
     python benchmarks/bench_env.py [--steps 60000] [--num-envs 64] [--ids DrillString-v0 ...]
     python benchmarks/bench_env.py --wells [--pool 64] [--num-envs 64]
 
-Prints single-env and batched (native vector env, all cores) figures. No assertion: floors are
+Prints single-env and batched (native vector env, on ``--num-threads`` numba threads: all cores by
+default) figures. No assertion: floors are
 10 000 steps/s single and 30 000 steps/s batched on 2 cores.
 
 ``--wells``: ``DrillStringWells-v0``. Batched across a pool of the generator's wells (``--pool``
@@ -86,15 +87,14 @@ def main() -> None:
     ap.add_argument("--ids", nargs="+", default=["DrillString-v0", "DrillStringLumped-v0"])
     ap.add_argument("--wells", action="store_true", help="DrillStringWells-v0: batched over a pool of generator wells, single on 6 km")
     ap.add_argument("--pool", type=int, default=64, help="wells in the pool of --wells")
+    import numba
+
+    ap.add_argument("--num-threads", type=int, default=numba.config.NUMBA_NUM_THREADS,
+                    help="num_threads of the batched env (default: numba's thread count, all cores; the env's own default is 1)")
     args = ap.parse_args()
     cores = os.cpu_count()
-    try:
-        import numba
-
-        threads = numba.get_num_threads()
-    except Exception:  # pragma: no cover
-        threads = cores
-    print(f"cores {cores}, numba threads {threads}, control interval 0.01 s, random actions, resets included")
+    threads = args.num_threads
+    print(f"cores {cores}, batched env on {threads} numba thread(s), control interval 0.01 s, random actions, resets included")
     print(f"{'env id':24s} {'mode':40s} {'steps/s':>10s} {'resets':>7s}")
     if args.wells:
         from drill_env.envs.wells_env import draw_pool
@@ -105,7 +105,7 @@ def main() -> None:
         print(f"pool: {len(pool)} wells, {min(w.length_m for w in pool):.0f}-{max(w.length_m for w in pool):.0f} m, "
               f"mean {np.mean([w.length_m for w in pool]):.0f} m, {nodes:.0f} nodes per chain on average")
         steps_b = max(args.steps, 4 * 3000 * args.num_envs)
-        for k, (sps, r) in enumerate(bench_batched(eid, steps_b, args.num_envs, passes=3, well_pool=pool)):
+        for k, (sps, r) in enumerate(bench_batched(eid, steps_b, args.num_envs, passes=3, well_pool=pool, num_threads=threads)):
             label = f"batched, {args.num_envs} envs, pool of {len(pool)}" + (" (cold)" if k == 0 else "")
             print(f"{eid:24s} {label:40s} {sps:10.0f} {r:7d}", flush=True)
         sps, r = bench_single(eid, args.steps, well_pool=[w6_well()], start_phases=1)
@@ -115,7 +115,7 @@ def main() -> None:
         sps, r = bench_single(eid, args.steps)
         print(f"{eid:24s} {'single':40s} {sps:10.0f} {r:7d}", flush=True)
         steps_b = max(args.steps, 4 * 3000 * args.num_envs // 4)
-        (sps, r), = bench_batched(eid, steps_b, args.num_envs)
+        (sps, r), = bench_batched(eid, steps_b, args.num_envs, num_threads=threads)
         print(f"{eid:24s} {f'batched, {args.num_envs} envs':40s} {sps:10.0f} {r:7d}", flush=True)
 
 

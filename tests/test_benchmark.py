@@ -297,3 +297,40 @@ def test_bouncing_for_rop_does_not_pay():
         assert s["plus2"]["off_bottom_fraction"] > s["minus1"]["off_bottom_fraction"] + 0.1
         assert s["plus2"]["rop_m_per_h"] > s["minus1"]["rop_m_per_h"]
         assert s["plus2"]["return"] < s["minus1"]["return"]
+
+
+def test_context_ablation_replaces_only_the_context_with_the_training_means():
+    pytest.importorskip("stable_baselines3")
+    import gymnasium as gym
+
+    from agents.sb3_policy import load_policy
+    from drill_env.envs.spec import CONTEXT_NAMES
+
+    pol = load_policy(ROOT / "models" / "wells_ppo_ztorque" / "best_model.zip")
+    env = gym.make("DrillString-v0", drive="z_torque", control_dt=0.1)
+    pol.fit_env(env)
+    seen = []
+
+    class Spy:
+        name, obs_mean, obs_index = pol.name, pol.obs_mean, pol.obs_index
+
+        def reset(self):
+            pass
+
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
+            seen.append(np.array(obs))
+            return pol.predict(obs, state, episode_start, deterministic)
+
+    ab = B.NoContext(Spy(), env)
+    obs, _ = env.reset(seed=3)
+    names = env.unwrapped.obs_names
+    ctx = [names.index(c) for c in CONTEXT_NAMES]
+    rest = [i for i in range(len(names)) if i not in ctx]
+    a_full, _ = pol.predict(obs)
+    a_abl, _ = ab.predict(obs)
+    got = seen[-1]
+    np.testing.assert_array_equal(got[rest], obs[rest])
+    np.testing.assert_allclose(got[ctx], pol.obs_mean[ctx], rtol=1e-6)
+    assert not np.allclose(obs[ctx], got[ctx])  # the paper string is not the training pool's mean well
+    assert a_full.shape == a_abl.shape == (2,)
+    assert ab.name.endswith(B.ABLATED_SUFFIX)
