@@ -87,12 +87,14 @@ def episode_metrics(bit_rpm: Sequence[float], stuck: Sequence[float], rop: Seque
 
 def series_metrics(series, settle: float = 10.0) -> dict[str, float]:
     """:func:`episode_metrics` of a rollout (:class:`agents.evaluation.rollout.IntervalSeries`), with
-    its seed, scenario and warm-up status."""
+    its seed, scenario, realism knobs (latency, telemetry delay, noise σ) and warm-up status."""
     m = episode_metrics(series.bit_rpm, series.stuck, series.rop, series.mse, series.rewards, series.bounced, series.control_dt,
                         settle, series.off_bottom, series.backward, nominal_rpm=series.scenario.get("rpm"))
     m["seed"] = int(series.seed)
     for k in SCENARIO_KEYS:
         if k in series.scenario:
             m[k] = float(series.scenario[k])
+    for k, v in getattr(series, "realism", {}).items():
+        m[k] = float(v)
     m["warmup_status"] = series.warmup_status
     return m

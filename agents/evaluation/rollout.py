@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from drill_env.envs.core import REALISM_KEYS
+
 __all__ = ["IntervalSeries", "rollout", "make_env"]
 
 
@@ -21,7 +23,7 @@ class IntervalSeries:
     """An episode, one value per control interval (from ``info``): the interval-mean bit speed
     [rpm], the fractions of the interval stuck, off bottom and turning backwards, ROP [m/h], MSE
     [MPa], the reward, the commanded rig speed [rpm] and surface weight-on-bit [kN]; and the episode's
-    seed, control interval [s], scenario (``info["scenario"]`` at reset), warm-up status and whether
+    seed, control interval [s], scenario (``info["scenario"]`` at reset), warm-up status, realism knobs and whether
     the bit left the rock at least once (``bounced``) or the episode terminated (``terminated``)."""
 
     seed: int
@@ -39,6 +41,9 @@ class IntervalSeries:
     terminated: bool
     scenario: dict = dataclasses.field(default_factory=dict)
     warmup_status: str = ""
+    #: the episode's set-point latency [s], telemetry delay [s] and sensor noise σ (reset ``info``;
+    #: drawn per episode when the env has their ranges)
+    realism: dict = dataclasses.field(default_factory=dict)
 
     @property
     def t(self) -> np.ndarray:
@@ -99,4 +104,5 @@ def rollout(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | None 
             break
     arrays = {k: np.asarray(v, float) for k, v in cols.items()}
     return IntervalSeries(int(seed), cdt, rewards=np.asarray(rewards, float), bounced=bounced, terminated=terminated,
-                          scenario=dict(info.get("scenario", {})), warmup_status=str(info.get("warmup_status", "")), **arrays)
+                          scenario=dict(info.get("scenario", {})), warmup_status=str(info.get("warmup_status", "")),
+                          realism={k: float(info[k]) for k in REALISM_KEYS if k in info}, **arrays)

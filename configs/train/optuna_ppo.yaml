@@ -1,0 +1,42 @@
+# The search space's base for rl-zoo3's Optuna search of PPO on DrillStringWells-v0 (the generalist's env,
+# configs/train/generalist_ppo.yaml, with 8 envs instead of 32 so that a trial's rollouts stay short):
+#   python -m rl_zoo3.train --algo ppo --env DrillStringWells-v0 --gym-packages drill_env \
+#       --conf-file configs/train/optuna_ppo.yaml -optimize --n-trials 12 --n-jobs 1 -n 300000 \
+#       --n-evaluations 2 --eval-episodes 16 --n-eval-envs 4 --sampler tpe --pruner median \
+#       --n-startup-trials 4 --num-threads 1 --seed 0 -f runs/optuna --study-name generalist_ppo \
+#       --storage runs/optuna/generalist_ppo.log --eval-env-kwargs "drive:'z_torque'" control_dt:0.1 \
+#       max_episode_steps:300 well_pool:16 well_pool_seed:1 "setpoint_latency_range:(0.0,0.5)" \
+#       "telemetry_delay_range:(0.0,3.0)" "obs_noise_range:(0.0,0.05)"
+# (rl-zoo3's --eval-env-kwargs replaces env_kwargs for the evaluation env, it does not merge: all of them.
+# The journal file --storage lets a search continue in a later session with the same command.)
+# rl-zoo3 samples batch size, n_steps, gamma, GAE lambda, learning rate, entropy coefficient, clip range,
+# epochs, gradient clip, network size and activation (rl_zoo3.hyperparams_opt.sample_ppo_params) over the
+# values below; a trial is scored by the mean return of the deterministic policy on 16 validation wells
+# (well_pool_seed 1, disjoint from the training pool and the suite's wells). The README ("Agents that
+# generalise") gives the budget, the best trials and which values configs/train/generalist_*.yaml took.
+
+DrillStringWells-v0:
+  n_timesteps: !!float 3e5
+  n_envs: 8
+  policy: MlpPolicy
+  normalize: "dict(norm_obs=True, norm_reward=True)"
+  n_steps: 128
+  batch_size: 512
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 1e-4
+  clip_range: 0.1
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[128, 128], vf=[128, 128]))"
+  env_kwargs:
+    drive: z_torque
+    control_dt: 0.1
+    max_episode_steps: 300
+    well_pool: 256
+    well_pool_seed: 0
+    setpoint_latency_range: [0.0, 0.5]
+    telemetry_delay_range: [0.0, 3.0]
+    obs_noise_range: [0.0, 0.05]
