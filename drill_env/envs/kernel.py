@@ -1,8 +1,8 @@
 """Numba kernels of the Gymnasium layer: one control interval of one environment (action mapping,
-rate limits, physics, observation, reward terms), and the same for ``N`` environments in parallel.
+rate limits, physics, observation, reward terms), and the same for ``N`` environments.
 
-:func:`env_step` (one system) and :func:`env_step_batch` (``prange`` over systems) both call
-:func:`_env_step_one`, so a batched environment runs exactly the floating-point operations of the
+:func:`env_step` (one system), :func:`env_step_batch` (``N`` systems one after the other) and
+:func:`env_step_batch_parallel` (``prange`` over the systems) all call :func:`_env_step_one`, so a batched environment runs exactly the floating-point operations of the
 single ones. Randomness never enters here: noise is drawn by the Python layer from ``np_random``.
 """
 
