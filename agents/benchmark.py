@@ -636,6 +636,11 @@ def _upgrade(pol: dict[str, Any]) -> None:
         pol["return_ci95"] = pol.pop("return_scaled_ci95", [math.nan, math.nan])
 
 
+def _per_episode(pol: Mapping[str, Any]) -> Any:
+    """What identifies a policy's results in a group: its per-episode values (its summary when it has none)."""
+    return pol.get("per_episode") or {k: v for k, v in pol.items() if k != "env_kwargs"}
+
+
 def _combine(paths: Sequence[str]) -> dict[str, Any]:
     """The union of the groups of several ``--json`` outputs (same episodes and seed offset), and
     within a group that several hold, the union of their policies (run on the same seeds)."""
@@ -658,9 +663,11 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
             if name not in groups:
                 groups[name] = dict(pols)
                 continue
-            twice = sorted(set(pols) & set(groups[name]))
+            # a policy in two files is allowed when both ran it to the same per-episode results (a
+            # deterministic policy on the same seeds, e.g. the rules' z_torque_wob_edge), else refused
+            twice = sorted(n for n in set(pols) & set(groups[name]) if _per_episode(pols[n]) != _per_episode(groups[name][n]))
             if twice:
-                raise ValueError(f"--from-json {path}: policy {', '.join(twice)} of group {name} given twice")
+                raise ValueError(f"--from-json {path}: policy {', '.join(twice)} of group {name} given twice, with different results")
             seeds = {p.get("seed") for p in list(pols.values()) + list(groups[name].values())}
             if len(seeds) > 1:
                 raise ValueError(f"--from-json {path}: group {name} was run from different seeds {sorted(seeds)}")

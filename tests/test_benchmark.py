@@ -198,9 +198,16 @@ def test_from_json_combines_runs_of_disjoint_groups(tmp_path, capsys):
     assert list(doc["groups"]) == ["paper", "latency", "mistuned_short"] and len(doc["leaderboard"]) == 2
     whole = B.leaderboard(doc["groups"])
     assert [r["policy"] for r in doc["leaderboard"]] == [r["policy"] for r in whole]
+    # a policy in two files: accepted with the same per-episode results (a deterministic rerun), refused otherwise
+    assert B.main(["--from-json", str(a), str(a)]) == 0
+    doc_a = json.loads(a.read_text())
+    doc_a["groups"]["paper"]["soft_torque"]["per_episode"]["return"][0] += 1.0
+    a2 = tmp_path / "a2.json"
+    a2.write_text(json.dumps(doc_a))
+    capsys.readouterr()
     with pytest.raises(SystemExit):
-        B.main(["--from-json", str(a), str(a)])  # a policy twice
-    assert "policy constant, soft_torque of group paper given twice" in capsys.readouterr().err
+        B.main(["--from-json", str(a), str(a2)])
+    assert "policy soft_torque of group paper given twice, with different results" in capsys.readouterr().err
     # other policies on the same groups: merged per group
     e, f = tmp_path / "e.json", tmp_path / "f.json"
     assert B.main(["--suite", "tiny", "--controllers", "z_torque", "--episodes", "1", "--json", str(e), "--no-progress"]) == 0
