@@ -62,7 +62,7 @@ from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, control
                        resolve_controllers)
 from .evaluation import stats
 
-__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "NoContext", "ABLATED_SUFFIX", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "pool_policies", "NoContext", "ABLATED_SUFFIX", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -392,6 +392,8 @@ def aggregate(groups: Mapping[str, Mapping[str, Mapping[str, Any]]]) -> dict[str
         agg = stats.aggregate_iqm(norm)
         x = {g: _episodes(pols[p], RANK_METRIC) for g, pols in groups.items() if p in pols and best[g] is not None}
         y = {g: _episodes(groups[g][best[g]], RANK_METRIC) for g in x}
+        # a pooled policy (pool_policies) holds k runs of the same episodes: pair each run with the classical one's
+        y = {g: np.tile(v, x[g].size // v.size) if v.size and x[g].size % v.size == 0 else v for g, v in y.items()}
         poi = stats.probability_of_improvement(x, y)
         out[p] = {"iqm": agg["iqm"], "ci95": agg["ci95"], "groups": agg["groups"], "prob_improvement": poi["p"],
                   "prob_improvement_ci95": poi["ci95"]}
@@ -423,7 +425,9 @@ def stability(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], k: int = 3)
     """How often the leaderboard's top ``k`` (by the aggregate) survive a stratified bootstrap of the
     episodes (:func:`agents.evaluation.stats.top_k_stability`); ``nan`` fractions without per-episode values."""
     scales = {g: normalisation(pols) for g, pols in groups.items()}
-    scores = {g: {p: stats.normalise(_episodes(pol, RANK_METRIC), *scales[g]) for p, pol in pols.items() if "per_episode" in pol}
+    # pooled rows (pool_policies) are left out: they repeat their members' episodes
+    scores = {g: {p: stats.normalise(_episodes(pol, RANK_METRIC), *scales[g]) for p, pol in pols.items()
+                  if "per_episode" in pol and "pooled_from" not in pol}
               for g, pols in groups.items()}
     return stats.top_k_stability(scores, k)
 
@@ -609,6 +613,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablate-context", action="store_true",
                    help="also run each --model with the well-context entries of its observation fixed at their training means "
                         "(the name gets ' [no well context]'): whether the model uses the context")
+    p.add_argument("--pool", action="append", default=[], metavar="NAME=POLICY,POLICY,...",
+                   help="a leaderboard row NAME for the episodes of several policies pooled (the seeds of one training variant): "
+                        "its IQM over seeds and episodes, with its interval; repeatable; NAME works with --goal")
     p.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help="episodes per policy and group")
     p.add_argument("--seed-offset", type=int, default=0, help=f"shift every group's seeds (0 <= offset, offset + episodes <= {SEED_BLOCK})")
     p.add_argument("--json", default=None, metavar="OUT.json", help="write {groups: {group: {policy: {...}}}, leaderboard, suite}")
@@ -634,6 +641,40 @@ def _upgrade(pol: dict[str, Any]) -> None:
         pol["return_raw"] = pol.get("return")
         pol["return"] = pol.pop("return_scaled")
         pol["return_ci95"] = pol.pop("return_scaled_ci95", [math.nan, math.nan])
+
+
+def pool_policies(groups: Mapping[str, Mapping[str, Any]], name: str, members: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """``groups`` with one more policy, ``name``: the episodes of ``members`` (the seeds of one training
+    variant, run on the same episodes) pooled in every group, so the leaderboard and the goal check
+    give the variant's IQM over seeds and episodes with its interval rather than the best seed's.
+    Its per-episode values are the members' one after the other, and the probability of improvement
+    pairs each member's episode ``i`` with the classical controller's episode ``i``."""
+    if name in next(iter(groups.values()), {}):
+        raise ValueError(f"--pool {name}: a policy of that name is already on the leaderboard")
+    out = {}
+    for g, pols in groups.items():
+        missing = [m for m in members if m not in pols]
+        if missing:
+            raise ValueError(f"--pool {name}: {', '.join(missing)} not in group {g} (policies: {', '.join(pols)})")
+        per = [pols[m].get("per_episode") for m in members]
+        if any(not x for x in per):
+            raise ValueError(f"--pool {name}: a member of group {g} has no per-episode values (a summary of drill-env 0.3.0 or earlier)")
+        if len({pols[m].get("seed") for m in members}) > 1:
+            raise ValueError(f"--pool {name}: the members ran group {g} from different seeds")
+        first = pols[members[0]]
+        pooled = {k: [v for x in per for v in x[k]] for k in per[0]}
+        summary: dict[str, Any] = {"kind": first.get("kind", "model"), "seed": first.get("seed"), "env_id": first.get("env_id"),
+                                   "env_kwargs": first.get("env_kwargs"), "episodes": len(pooled[RANK_METRIC]), "per_episode": pooled,
+                                   "pooled_from": list(members)}
+        for metric in (RANK_METRIC, TIE_METRIC):
+            st = stats.group_statistics(pooled[metric])
+            summary[metric] = summary[f"{metric}_iqm"] = st["iqm"]
+            summary[f"{metric}_iqm_ci95"] = st["iqm_ci95"]
+        for metric in ("off_bottom_fraction", "stuck_fraction", "rop_m_per_h"):
+            if metric in pooled:
+                summary[metric] = float(np.nanmean(pooled[metric]))
+        out[g] = {**pols, name: summary}
+    return out
 
 
 def _per_episode(pol: Mapping[str, Any]) -> Any:
@@ -778,6 +819,15 @@ def main(argv: Iterable[str] | None = None) -> int:
 def _report(p: argparse.ArgumentParser, a: argparse.Namespace, groups: Mapping[str, Any], suite: Mapping[str, Any],
             note: str | None = None) -> None:
     """Print the leaderboard, its stability and the goal checks; write the JSON and the figures."""
+    for spec in a.pool:
+        name, _, members = spec.partition("=")
+        names = [m.strip() for m in members.split(",") if m.strip()]
+        if not name.strip() or len(names) < 1:
+            p.error(f"--pool {spec!r}: expected NAME=POLICY,POLICY,...")
+        try:
+            groups = pool_policies(groups, name.strip(), names)
+        except ValueError as exc:
+            p.error(str(exc))
     board = leaderboard(groups)
     gnames = list(groups)
     print("## Leaderboard" if a.markdown else "== leaderboard")

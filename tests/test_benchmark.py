@@ -341,3 +341,33 @@ def test_context_ablation_replaces_only_the_context_with_the_training_means():
     assert not np.allclose(obs[ctx], got[ctx])  # the paper string is not the training pool's mean well
     assert a_full.shape == a_abl.shape == (2,)
     assert ab.name.endswith(B.ABLATED_SUFFIX)
+
+
+def test_pooled_seeds_hand_made():
+    # two seeds of one variant: the pooled row's IQM is over both runs' episodes, the pairing with the
+    # classical controller is per run, and a missing member is refused
+    rng = np.random.default_rng(1)
+    n = 20
+    groups = {}
+    for g in ("g1", "g2"):
+        base = rng.normal(0, 0.5, n)
+        pols = {"constant": _pol(base), "x": _pol(10 + base), "s0": _pol(12 + base, kind="model"), "s1": _pol(8 + base, kind="model")}
+        for p in pols.values():
+            p["seed"] = 100
+            p["per_episode"]["stick_slip_severity"] = [0.1] * n
+        groups[g] = pols
+    pooled = B.pool_policies(groups, "v", ["s0", "s1"])
+    v = pooled["g1"]["v"]
+    both = groups["g1"]["s0"]["per_episode"]["return"] + groups["g1"]["s1"]["per_episode"]["return"]
+    assert v["per_episode"]["return"] == both and v["episodes"] == 2 * n and v["pooled_from"] == ["s0", "s1"]
+    from agents.evaluation.stats import iqm
+
+    assert v["return_iqm"] == pytest.approx(float(iqm(np.array(both))))
+    by = {r["policy"]: r for r in B.leaderboard(pooled)}
+    # s0 is 2 above x, s1 2 below: the pooled variant's P(> x) is the mean of its members'
+    assert by["s0"]["prob_improvement"] > 0.95 and by["s1"]["prob_improvement"] < 0.05
+    assert by["v"]["prob_improvement"] == pytest.approx((by["s0"]["prob_improvement"] + by["s1"]["prob_improvement"]) / 2)
+    assert B.goal_check(pooled, "v")[0]["return"] == pytest.approx(v["return_iqm"])
+    assert B.stability(pooled)["top"]  # pooled rows are left out of the resampled top-k (they repeat their members)
+    with pytest.raises(ValueError, match="--pool v: s2 not in group g1"):
+        B.pool_policies(groups, "v", ["s0", "s2"])
