@@ -13,12 +13,41 @@ import yaml
 
 from .config import FINAL_EVAL_SEED
 
-__all__ = ["AGENT_ONLY_ENV_KEYS", "final_evaluation", "plot_eval_curve"]
+__all__ = ["AGENT_ONLY_ENV_KEYS", "final_evaluation", "plot_eval_curve", "plot_eval_curves"]
 
 # options that define how the agent acts (its drive, interval, time limit): the classical controllers
 # are evaluated on their own drive (the stiff one) at the default interval; every other option
 # (scenario ranges, physics, observations, reward weights) is shared so the scenarios are paired
 AGENT_ONLY_ENV_KEYS = ("max_episode_steps", "drive", "control_dt", "action_mode")
+
+
+def plot_eval_curves(run_dirs: list[Path], out: Path, title: str = "") -> Path:
+    """The learning curves of several runs (the seeds of one variant) in one figure: each run's mean
+    validation return over its eval episodes, and the mean over the runs at the steps they share."""
+    import matplotlib
+    import numpy as np
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    curves = []
+    for k, run in enumerate(run_dirs):
+        d = np.load(Path(run) / "evaluations.npz")
+        t, m = d["timesteps"], d["results"].mean(axis=1)
+        curves.append((t, m))
+        ax.plot(t, m, "-", color=f"C{k}", lw=1, alpha=0.8, label=f"{Path(run).name} ({d['results'].shape[1]} episodes per point)")
+    n = min(len(t) for t, _ in curves)
+    ax.plot(curves[0][0][:n], np.mean([m[:n] for _, m in curves], axis=0), "k-", lw=2, label=f"mean of the {len(curves)} runs")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("validation return (deterministic)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return Path(out)
 
 
 def plot_eval_curve(run_dir: Path, title: str = "") -> Path | None:
