@@ -39,15 +39,22 @@ def plot_eval_curves(run_dirs: list[Path], out: Path, title: str = "") -> Path:
         ax.plot(t, m, "-", color=f"C{k}", lw=1, alpha=0.8, label=f"{Path(run).name} ({d['results'].shape[1]} episodes per point)")
     n = min(len(t) for t, _ in curves)
     ax.plot(curves[0][0][:n], np.mean([m[:n] for _, m in curves], axis=0), "k-", lw=2, label=f"mean of the {len(curves)} runs")
+    return _save_curve(fig, ax, "validation return (deterministic)", title, Path(out), fontsize=7)
+
+
+def _save_curve(fig: Any, ax: Any, ylabel: str, title: str, out: Path, fontsize: int = 8) -> Path:
+    """Label a learning-curve axis, save the figure to ``out`` and close it."""
+    import matplotlib.pyplot as plt
+
     ax.set_xlabel("environment steps")
-    ax.set_ylabel("validation return (deterministic)")
+    ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=fontsize, loc="lower right")
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
-    return Path(out)
+    return out
 
 
 def plot_eval_curve(run_dir: Path, title: str = "") -> Path | None:
@@ -73,16 +80,7 @@ def plot_eval_curve(run_dir: Path, title: str = "") -> Path | None:
     ax.plot(t, mean, "o-", color="C0", ms=3, label=f"mean over {r.shape[1]} held-out scenarios")
     i = int(np.argmax(mean))
     ax.plot(t[i], mean[i], "*", color="C3", ms=12, label=f"best {mean[i]:.1f} at {t[i]:,} steps")
-    ax.set_xlabel("environment steps")
-    ax.set_ylabel("episode return (deterministic)")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    out = run_dir / "eval_curve.png"
-    fig.savefig(out)
-    plt.close(fig)
-    return out
+    return _save_curve(fig, ax, "episode return (deterministic)", title, run_dir / "eval_curve.png")
 
 
 def _controllers(spec: str, env_kwargs: dict[str, Any]) -> list[str]:
