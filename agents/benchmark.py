@@ -51,6 +51,7 @@ import argparse
 import dataclasses
 import json
 import math
+import re
 import sys
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -821,7 +822,7 @@ def _report(p: argparse.ArgumentParser, a: argparse.Namespace, groups: Mapping[s
     """Print the leaderboard, its stability and the goal checks; write the JSON and the figures."""
     for spec in a.pool:
         name, _, members = spec.partition("=")
-        names = [m.strip() for m in members.split(",") if m.strip()]
+        names = [m.strip() for m in re.split(r",(?![^\[]*\])", members) if m.strip()]  # not the commas inside [...]
         if not name.strip() or len(names) < 1:
             p.error(f"--pool {spec!r}: expected NAME=POLICY,POLICY,...")
         try:
