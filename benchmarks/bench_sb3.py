@@ -51,24 +51,28 @@ def _child(algo: str, env_id: str, n_envs: int, steps: int, torch_threads: int |
         kw = dict(n_steps=256 // n_envs * 4, batch_size=256)
     model = cls(POLICY.get(algo, "MlpPolicy"), venv, seed=0, device="cpu", **kw)
     model.learn(1024)  # compilation, the first rollout and update
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     model.learn(steps, reset_num_timesteps=False)
-    return steps / (time.perf_counter() - t0)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return steps / wall, steps / cpu
 
 
 VARIANTS = {"default": {}, "passive": {}, "threads2": {"num_threads": 2}, "torch_own": {"torch_threads": None},
             "v0.3": {"num_threads": 2, "torch_threads": None}, "passive_v0.3": {"num_threads": 2, "torch_threads": None}}
 
 
-def measure(algo: str, variant: str, env_id: str, n_envs: int, steps: int) -> float:
-    """Steps per second of one ``learn()`` in a fresh interpreter under ``variant``."""
+def measure(algo: str, variant: str, env_id: str, n_envs: int, steps: int, cpu: bool = False) -> float:
+    """Steps per second of one ``learn()`` in a fresh interpreter under ``variant``; ``cpu``: steps per
+    CPU-second of the process (all its threads), which threads that spin while they wait lower
+    whatever else the machine runs."""
     env = {k: v for k, v in os.environ.items() if not k.startswith(("OMP_", "GOMP_", "KMP_"))}
     if variant.startswith("passive"):
         env["OMP_WAIT_POLICY"] = "PASSIVE"
     code = (f"import sys; sys.path.insert(0, {os.path.dirname(__file__)!r}); import bench_sb3; "
             f"print(bench_sb3._child({algo!r}, {env_id!r}, {n_envs}, {steps}, **{VARIANTS[variant]!r}))")
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    return float(out.stdout.strip().splitlines()[-1])
+    wall, per_cpu = (float(x) for x in out.stdout.strip().splitlines()[-1].strip("()").split(","))
+    return per_cpu if cpu else wall
 
 
 def main(argv: list[str] | None = None) -> int:

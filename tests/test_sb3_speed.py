@@ -4,7 +4,11 @@ The symptom this guards against (drill-env 0.3 and before): with two jobs sharin
 who built RecurrentPPO on ``make_sb3_vec_env`` got several times fewer steps per second than with
 ``OMP_WAIT_POLICY=PASSIVE`` set before anything loaded (measured 0.55x; PPO 0.23x), because numba's
 and PyTorch's OpenMP threads spun while waiting for work. The check is relative and paired: the same
-``learn()`` in fresh interpreters, alternating the two settings, each next to a busy process.
+``learn()`` in fresh interpreters, alternating the two settings, each next to a busy process. It
+compares env steps per CPU-second of the learner's process (all its threads): spinning threads burn
+CPU time whatever else runs, while wall time also depends on what the test suite's other worker is
+doing (in a fresh CI-like run the wall-time ratio of identical code came out at 0.76). drill-env 0.3's
+defaults gave 0.53 by this measure.
 """
 
 from __future__ import annotations
@@ -34,14 +38,15 @@ def test_recurrent_ppo_default_as_fast_as_passive_openmp_on_a_shared_machine():
     busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     try:
         runs = {"default": [], "passive": []}
-        for _ in range(2):
+        for _ in range(3):
             for variant in runs:
-                runs[variant].append(bench.measure("recurrent_ppo", variant, "DrillStringWells-v0", 8, 1536))
+                runs[variant].append(bench.measure("recurrent_ppo", variant, "DrillStringWells-v0", 8, 1536, cpu=True))
     finally:
         busy.kill()
     ratio = max(runs["default"]) / max(runs["passive"])
-    # the old default gave 0.55 here; the two settings now run the same code with no OpenMP region
-    assert ratio > 0.8, runs
+    # the old defaults gave 0.53 here; the two settings now run the same code with no OpenMP region
+    # (single measurements of identical code differ by up to 15 %: best of three of each)
+    assert ratio > 0.75, runs
 
 
 def test_batch_threads_give_the_same_bits():
