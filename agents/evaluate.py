@@ -144,8 +144,8 @@ class Evaluation:
         for k in METRICS:
             a, b = self.values(name, k), self.values(base, k)
             mean, lo, hi = interval95(a - b)
-            mb = float(np.nanmean(b)) if np.isfinite(b).any() else float("nan")
-            rel = 100.0 * (float(np.nanmean(a)) - mb) / abs(mb) if mb not in (0.0,) and math.isfinite(mb) else float("nan")
+            ma, mb = (float(np.mean(x[np.isfinite(x)])) if np.isfinite(x).any() else float("nan") for x in (a, b))
+            rel = 100.0 * (ma - mb) / abs(mb) if mb != 0.0 and math.isfinite(mb) and math.isfinite(ma) else float("nan")
             res[k] = {"diff": mean, "diff_ci95": [lo, hi], "relative_pct": rel}
         return res
 

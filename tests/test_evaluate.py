@@ -247,3 +247,18 @@ def test_mistuned_controllers_keep_the_tuning_of_the_believed_string():
     f_mis = mistuned.make(env).tuning.f1
     assert f_tuned < 0.8 * f_mis  # the 1700 m string's first mode is lower than the paper string's
     assert f_mis == pytest.approx(controller_entry("soft_speed", "DrillStringLumped-v0").make(gym.make("DrillStringLumped-v0")).tuning.f1)
+
+
+def test_paired_line_says_unmeasured_instead_of_nan(recwarn):
+    # a policy whose episodes end before a window after the settle time has no severity: the paired
+    # line says so (it printed "+nan %"), and no "Mean of empty slice" warning is raised
+    from agents.evaluate import format_table
+
+    short = controller_entry("constant", "DrillStringLumped-v0", {"max_episode_steps": 300, "warmup_max": 30.0})
+    short.name = "short"
+    ev = evaluate([controller_entry("constant", "DrillStringLumped-v0", {"warmup_max": 30.0}), short], episodes=2, seed=5,
+                  progress=False)
+    text = format_table(ev)
+    line = next(x for x in text.splitlines() if x.startswith("  short:"))
+    assert "stick-slip severity not measured" in line and "nan" not in line
+    assert not [w for w in recwarn if "Mean of empty slice" in str(w.message)]

@@ -67,7 +67,10 @@ def format_table(ev: Evaluation, markdown: bool = False) -> str:
                 continue
             p = s[nm][f"paired_vs_{ev.baseline}"]
             si, rp = p["stick_slip_severity"], p["rop_m_per_h"]
-            lines.append(f"  {nm}: stick-slip severity {si['relative_pct']:+.0f} % (Δ {si['diff']:+.3f} [{si['diff_ci95'][0]:+.3f}, {si['diff_ci95'][1]:+.3f}]), "
+            sev = (f"stick-slip severity {si['relative_pct']:+.0f} % (Δ {si['diff']:+.3f} [{si['diff_ci95'][0]:+.3f}, "
+                   f"{si['diff_ci95'][1]:+.3f}])" if math.isfinite(si["relative_pct"]) else
+                   "stick-slip severity not measured (the episodes of one of the two are too short for a window after the settle time)")
+            lines.append(f"  {nm}: {sev}, "
                          f"ROP {rp['relative_pct']:+.1f} % (Δ {rp['diff']:+.2f} [{rp['diff_ci95'][0]:+.2f}, {rp['diff_ci95'][1]:+.2f}] m/h)")
     return "\n".join(lines)
 
