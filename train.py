@@ -41,7 +41,8 @@ from __future__ import annotations
 
 import os
 
-# passive OpenMP waits for numba and torch, set before either loads (see agents/training/__init__.py)
+# passive OpenMP waits for numba and torch when more than one thread is asked for, set before either
+# loads (see agents/training/__init__.py)
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 import argparse

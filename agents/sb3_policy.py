@@ -35,9 +35,21 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["TrainedPolicy", "load_policy", "find_model_files", "PolicyLoadError"]
+__all__ = ["TrainedPolicy", "load_policy", "find_model_files", "PolicyLoadError", "ALGOS", "algo_class"]
 
+#: the algorithms a model may be trained with and loaded as (``train.py --algo``)
 ALGOS = ("ppo", "sac", "recurrent_ppo")
+
+
+def algo_class(algo: str) -> type:
+    """The Stable-Baselines3 / sb3-contrib class of ``algo`` (one of :data:`ALGOS`), imported on demand."""
+    if algo == "recurrent_ppo":
+        from sb3_contrib import RecurrentPPO
+
+        return RecurrentPPO
+    from stable_baselines3 import PPO, SAC
+
+    return {"ppo": PPO, "sac": SAC}[algo]
 
 
 class PolicyLoadError(ValueError):
@@ -297,8 +309,6 @@ def load_policy(path: str | Path, algo: str | None = None, device: str = "cpu") 
     if stats_path is None and norm_cfg and (norm_cfg is True or (isinstance(norm_cfg, dict) and norm_cfg.get("norm_obs", True))):
         raise PolicyLoadError(f"{zp}: trained with observation normalisation but its statistics file is missing "
                               f"(expected beside the model, e.g. vecnormalize.pkl / {zp.stem}_vecnormalize.pkl)")
-    from agents.training.config import algo_class
-
     cls = algo_class(algo)
     # schedules are not needed for inference (and may not unpickle elsewhere)
     custom = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}

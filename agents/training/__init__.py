@@ -18,9 +18,10 @@ stable-baselines3 when imported):
 
 import os
 
-# Both numba (the batched env, OpenMP threading layer) and torch use OpenMP; with the default
-# active wait, idle worker threads spin and slow the other library down by 10-50x on a loaded
-# 2-core machine (measured). Takes effect only if set before either library loads its OpenMP runtime.
+# With train.py's defaults (one torch thread, the batched env on one numba thread) no OpenMP region
+# runs, so this changes nothing; it matters with --torch-threads / --numba-threads above 1, where idle
+# OpenMP workers that wait actively took the cores from each other with two jobs on 2 cores
+# (benchmarks/bench_sb3.py). Takes effect only if set before either library loads its OpenMP runtime.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from .checkpoints import checkpoint_paths, latest_checkpoint, save_checkpoint

@@ -27,6 +27,7 @@ from typing import Annotated, Any
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, create_model
 
+from ..sb3_policy import ALGOS, algo_class
 from .zoo import UsageError, parse_python_literal, plain, to_zoo_string, torch_names_in
 
 __all__ = [
@@ -38,8 +39,8 @@ __all__ = [
 ]
 
 REPO_ROOT = Path(__file__).resolve().parents[2]  # configs/train/ and the git checkout
-ALGOS = ("ppo", "sac", "recurrent_ppo")
-#: the policy of each algorithm (the observation is a vector); RecurrentPPO's has an LSTM
+#: the policy of each algorithm of ALGOS (the list and the classes: agents.sb3_policy); the observation is a
+#: vector, and RecurrentPPO's policy has an LSTM
 POLICIES = {"ppo": ("MlpPolicy",), "sac": ("MlpPolicy",), "recurrent_ppo": ("MlpLstmPolicy",)}
 VEC_ENVS = ("batched", "dummy", "subproc")
 DEFAULT_ENV_ID = "DrillString-v0"
@@ -66,16 +67,6 @@ RESERVED: dict[str, str | None] = {
 SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
 KWARGS_KEYS = ("policy_kwargs", "replay_buffer_kwargs", "rollout_buffer_kwargs")
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon")
-
-
-def algo_class(algo: str) -> type:
-    if algo == "recurrent_ppo":
-        from sb3_contrib import RecurrentPPO
-
-        return RecurrentPPO
-    from stable_baselines3 import PPO, SAC
-
-    return {"ppo": PPO, "sac": SAC}[algo]
 
 
 def algo_hyperparameter_names(algo: str) -> list[str]:
