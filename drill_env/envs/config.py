@@ -161,8 +161,7 @@ class EnvConfig(BaseModel):
         if not (lo <= self.rpm_range[0] and self.rpm_range[1] <= hi):
             raise ValueError(f"rpm_range = {self.rpm_range!r} must lie inside rpm_limits = {self.rpm_limits!r}")
         for name in ("setpoint_latency", "telemetry_delay", "telemetry_period"):
-            hi = next(m.le for m in type(self).model_fields[name].metadata if hasattr(m, "le"))
-            whole_intervals(name, getattr(self, name), self.control_dt, hi)
+            whole_intervals(name, getattr(self, name), self.control_dt, self.field_limit(name))
         for name in REALISM_KNOBS:
             self._check_realism_range(name)
         if self.rig == "imposed" and self.drive != "stiff":
@@ -171,9 +170,10 @@ class EnvConfig(BaseModel):
             raise ValueError(f"config = {self.config!r}: no such YAML file")
         return self
 
-    def realism_limit(self, name: str) -> float:
-        """The upper limit of the realism knob ``name`` (its field's ``le``: 5 s, 60 s, 1)."""
-        return next(m.le for m in type(self).model_fields[name].metadata if hasattr(m, "le"))
+    @classmethod
+    def field_limit(cls, name: str) -> float:
+        """The upper limit of the option ``name`` (its field's ``le``; e.g. the realism knobs' 5 s, 60 s, 1)."""
+        return next(m.le for m in cls.model_fields[name].metadata if hasattr(m, "le"))
 
     def _check_realism_range(self, name: str) -> None:
         """``<name>_range``: a (low, high) pair inside the knob's limits, whole multiples of control_dt for
@@ -181,7 +181,7 @@ class EnvConfig(BaseModel):
         r = getattr(self, f"{name}_range")
         if r is None:
             return
-        hi = self.realism_limit(name)
+        hi = self.field_limit(name)
         _check_range(f"{name}_range", r, 0.0, hi)
         cdt = self.control_dt
         for bound in r if REALISM_KNOBS[name] else ():
