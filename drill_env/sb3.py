@@ -12,6 +12,9 @@ SB3 cannot take a Gymnasium ``VectorEnv``; :class:`SB3VecEnv` wraps
 :class:`~drill_env.vector_env.DrillStringVectorEnv` (same-step autoreset, as SB3 expects) and
 returns SB3's per-env info dicts with ``terminal_observation`` and ``TimeLimit.truncated``.
 stable_baselines3 is imported only here, so the core package does not require it.
+
+A batch of several ids (the paper string beside the generator's wells, say) is one SB3 ``VecEnv``
+too: :func:`make_sb3_mixture` builds each id's native batch and joins them in a :class:`ConcatVecEnv`.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ if TYPE_CHECKING:
 
     import gymnasium as gym
 
-__all__ = ["SB3VecEnv", "make_sb3_vec_env"]
+__all__ = ["ConcatVecEnv", "SB3VecEnv", "make_sb3_mixture", "make_sb3_vec_env"]
 
 
 class SB3VecEnv(VecEnv):
@@ -144,6 +147,118 @@ def make_sb3_vec_env(env_id: str = "DrillString-v0", num_envs: int = 8, seed: in
                          f"(train.py: --vec-env dummy)")
     venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
     env = SB3VecEnv(venv.unwrapped if hasattr(venv, "unwrapped") else venv)
+    if seed is not None:
+        env.seed(seed)
+    return env
+
+
+class ConcatVecEnv(VecEnv):
+    """Several Stable-Baselines3 ``VecEnv`` with the same spaces seen as one batch, their rows in order
+    (part 0's rows first).
+
+    ``seed(s)`` gives row ``i`` the seed ``s + i`` across the parts, as one ``VecEnv`` would;
+    ``set_options``, ``get_attr``, ``set_attr``, ``env_method`` and ``env_is_wrapped`` address the
+    rows of the whole batch and go to the part that holds each.
+    """
+
+    def __init__(self, parts: Sequence[VecEnv]) -> None:
+        parts = list(parts)
+        if not parts:
+            raise ValueError("ConcatVecEnv needs at least one VecEnv")
+        first = parts[0]
+        for k, p in enumerate(parts[1:], 1):
+            if p.observation_space != first.observation_space or p.action_space != first.action_space:
+                raise ValueError(f"ConcatVecEnv: part {k} has the spaces {p.observation_space}, {p.action_space}; "
+                                 f"part 0 has {first.observation_space}, {first.action_space} (they must be equal)")
+        self.parts = parts
+        self.starts = np.cumsum([0] + [p.num_envs for p in parts]).tolist()
+        super().__init__(self.starts[-1], first.observation_space, first.action_space)
+
+    def _slices(self):
+        return ((p, self.starts[k], self.starts[k + 1]) for k, p in enumerate(self.parts))
+
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        out: list[int | None] = []
+        for p, a, _ in self._slices():
+            out += list(p.seed(None if seed is None else seed + a))
+        return out
+
+    def set_options(self, options: list[dict] | dict | None = None) -> None:
+        if options is None or isinstance(options, dict):
+            for p in self.parts:
+                p.set_options(options)
+            return
+        for p, a, b in self._slices():
+            p.set_options(list(options[a:b]))
+
+    def reset(self) -> np.ndarray:
+        obs = [p.reset() for p in self.parts]
+        self.reset_infos = [d for p in self.parts for d in p.reset_infos]
+        return np.concatenate(obs)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        for p, a, b in self._slices():
+            p.step_async(actions[a:b])
+
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+        res = [p.step_wait() for p in self.parts]
+        obs = np.concatenate([r[0] for r in res])
+        rew = np.concatenate([np.asarray(r[1], dtype=np.float32) for r in res])
+        dones = np.concatenate([np.asarray(r[2], dtype=bool) for r in res])
+        return obs, rew, dones, [d for r in res for d in r[3]]
+
+    def close(self) -> None:
+        for p in self.parts:
+            p.close()
+
+    def _by_part(self, indices: int | Iterable[int] | None):
+        """(part, its local indices) for the rows ``indices`` of the batch, in the order given."""
+        rows = list(self._idx(indices))
+        for i in rows:
+            if not 0 <= i < self.num_envs:
+                raise IndexError(f"row {i} of a batch of {self.num_envs}")
+        k_of = np.searchsorted(self.starts, rows, side="right") - 1
+        return [(self.parts[k], [i - self.starts[k]]) for i, k in zip(rows, k_of)]
+
+    def get_attr(self, attr_name: str, indices: int | Iterable[int] | None = None) -> list[Any]:
+        return [v for p, loc in self._by_part(indices) for v in p.get_attr(attr_name, loc)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: int | Iterable[int] | None = None) -> None:
+        for p, loc in self._by_part(indices):
+            p.set_attr(attr_name, value, loc)
+
+    def env_method(self, method_name: str, *args: Any, indices: int | Iterable[int] | None = None, **kwargs: Any) -> list[Any]:
+        return [v for p, loc in self._by_part(indices) for v in p.env_method(method_name, *args, indices=loc, **kwargs)]
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: int | Iterable[int] | None = None) -> list[bool]:
+        return [v for p, loc in self._by_part(indices) for v in p.env_is_wrapped(wrapper_class, loc)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [im for p in self.parts for im in p.get_images()]
+
+    def _idx(self, indices):
+        if indices is None:
+            return range(self.num_envs)
+        if isinstance(indices, (int, np.integer)):
+            return [int(indices)]
+        return list(indices)
+
+
+def make_sb3_mixture(parts: Sequence[tuple[str, int, dict[str, Any]]], seed: int | None = None,
+                     torch_threads: int | None = 1) -> ConcatVecEnv:
+    """One SB3 ``VecEnv`` over the native batches of several ids: ``parts`` is a sequence of
+    ``(env_id, num_envs, kwargs)``, the rows of each in order (``ConcatVecEnv``). The ids must share
+    the observation and action spaces (the drillstring ids do for the same ``downhole``)::
+
+        venv = make_sb3_mixture([("DrillStringWells-v0", 16, {"well_pool": 256}), ("DrillString-v0", 16, {})], seed=0)
+
+    ``seed`` gives row ``i`` the seed ``seed + i``; ``torch_threads`` as :func:`make_sb3_vec_env`.
+    """
+    if not parts:
+        raise ValueError("make_sb3_mixture: parts is empty (give (env_id, num_envs, kwargs) tuples)")
+    built = [make_sb3_vec_env(env_id, n, None, torch_threads if k == 0 else None, **dict(kw))
+             for k, (env_id, n, kw) in enumerate(parts)]
+    env = ConcatVecEnv(built)
     if seed is not None:
         env.seed(seed)
     return env

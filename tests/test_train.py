@@ -460,3 +460,71 @@ def test_final_evaluation_runs_in_process(tmp_path, monkeypatch):
     res = train.final_evaluation(out, episodes=1, controllers="constant,z_torque", quiet=True)
     assert res is not None and set(res) == {"constant", "z_torque", f"ppo:{out}"}
     assert (out / "evaluation.txt").read_text().count("\n") > 3
+
+
+# ---------------------------------------------------------------------------------------------------- issue 18: mixed batches
+def test_concat_vec_env_rows_are_the_parts_rows():
+    """A ConcatVecEnv of two batches steps each row as its part alone would, bit for bit, row i seeded
+    seed + i across the parts; attribute access goes to the part that holds the row."""
+    from drill_env.sb3 import ConcatVecEnv, make_sb3_mixture, make_sb3_vec_env
+
+    a_kw, b_kw = dict(ENV_KW), dict(ENV_KW, setpoint_latency=0.3)
+    mix = make_sb3_mixture([(LUMPED, 2, a_kw), ("DrillString-v0", 3, b_kw)], seed=11)
+    alone_a, alone_b = make_sb3_vec_env(LUMPED, 2, seed=11, **a_kw), make_sb3_vec_env("DrillString-v0", 3, seed=13, **b_kw)
+    obs, oa, ob = mix.reset(), alone_a.reset(), alone_b.reset()
+    assert obs.shape == (5, oa.shape[1]) and np.array_equal(obs, np.concatenate([oa, ob]))
+    rng = np.random.default_rng(0)
+    for _ in range(120):  # past the 100-step episodes: autoreset rows and terminal observations
+        act = rng.uniform(-1, 1, (5, 2)).astype(np.float32)
+        o, r, d, i = mix.step(act)
+        o1, r1, d1, i1 = alone_a.step(act[:2])
+        o2, r2, d2, i2 = alone_b.step(act[2:])
+        assert np.array_equal(o, np.concatenate([o1, o2])) and np.array_equal(r, np.concatenate([r1, r2]))
+        assert np.array_equal(d, np.concatenate([d1, d2])) and len(i) == 5
+        for k in np.flatnonzero(d):
+            assert np.array_equal(i[k]["terminal_observation"], (i1 + i2)[k]["terminal_observation"])
+    assert d.dtype == bool and r.dtype == np.float32
+    assert mix.get_attr("num_envs", [0, 1, 4]) == [2, 2, 3] and len(mix.get_attr("num_envs")) == 5
+    with pytest.raises(IndexError, match="row 5 of a batch of 5"):
+        mix.get_attr("num_envs", 5)
+    other = make_sb3_vec_env(LUMPED, 1, downhole=False, **ENV_KW)
+    with pytest.raises(ValueError, match="part 1 has the spaces"):
+        ConcatVecEnv([alone_a, other])
+    for v in (mix, alone_a, alone_b, other):
+        v.close()
+
+
+def _mix_section(tmp_path: Path, mix: dict) -> Path:
+    cfg = {LUMPED: {"n_timesteps": 512, "n_envs": 4, "policy": "MlpPolicy", "normalize": True, "n_steps": 64, "batch_size": 64,
+                    "n_epochs": 2, "policy_kwargs": "dict(net_arch=[16])", "env_kwargs": dict(ENV_KW), "env_mix": mix}}
+    path = tmp_path / "mix.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def test_env_mix_trains_resumes_and_is_checked(tmp_path, capsys):
+    """env_mix puts rows of another id in the training batch (and the evaluation batch, in proportion):
+    the run records the parts with the agent-side options they share, resumes with them, and refuses
+    parts that would change what the agent does or sees, or leave the main id no row."""
+    def args(cfg: Path, out: Path) -> list[str]:
+        return ["--algo", "ppo", "--env-id", LUMPED, "--config", str(cfg), "--out", str(out), "--eval-freq", "256",
+                "--eval-episodes", "4", "--checkpoint-freq", "256", "--no-progress-bar", "--no-final-eval"]
+
+    out = tmp_path / "run"
+    assert train.main(args(_mix_section(tmp_path, {"DrillString-v0": {"n_envs": 1, "env_kwargs": {"setpoint_latency": 0.2}}}), out)) == 0
+    saved = yaml.safe_load((out / "config.yaml").read_text())
+    part = saved["env_mix"]["DrillString-v0"]
+    assert part["n_envs"] == 1 and part["env_kwargs"] == {"max_episode_steps": 100, "setpoint_latency": 0.2}  # the agent's options only
+    hyper = (out / "hyperparams.yaml").read_text()
+    assert "env_mix" not in yaml.safe_load(hyper)[LUMPED] and "DrillString-v0" in hyper.splitlines()[2]  # rl-zoo3 refuses the key
+    assert train.main(["--resume", str(out), "--total-timesteps", "768", "--no-progress-bar"]) == 0
+    assert saved_timesteps(out / "model.zip") >= 768
+    bad = {"differ": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"max_episode_steps": 50}}}, "max_episode_steps differ from env_kwargs"),
+           "rows": ({"DrillString-v0": {"n_envs": 4}}, "the main env DrillStringLumped-v0 needs at least one"),
+           "main": ({LUMPED: {"n_envs": 1}}, "is the main env id"),
+           "shape": ({"DrillString-v0": 2}, "must be a mapping with n_envs"),
+           "option": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"well_pool": 3}}}, "are options of DrillStringWells-v0")}
+    for name, (mix, msg) in bad.items():
+        err = _main_error(capsys, args(_mix_section(tmp_path, mix), tmp_path / name))
+        assert msg in err, (name, err)
+        assert not (tmp_path / name).exists(), name

@@ -50,7 +50,7 @@ DEFAULT_FINAL_EVAL_EPISODES = 20
 CHECKPOINT_PREFIX = "model"
 
 # rl-zoo3 keys that are not constructor arguments of the algorithm
-ZOO_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "policy_kwargs", "env_kwargs", "frame_stack")
+ZOO_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "policy_kwargs", "env_kwargs", "frame_stack", "env_mix")
 # constructor arguments that the YAML may not set (the CLI sets them, or they take Python objects)
 RESERVED: dict[str, str | None] = {
     "self": None,
@@ -189,6 +189,48 @@ def _mapping(key: str, what: str) -> BeforeValidator:
     return BeforeValidator(check)
 
 
+def _env_mix(value: Any) -> dict[str, dict[str, Any]]:
+    """``env_mix``: ``{env_id: {n_envs: N, env_kwargs: {...}}}`` (each id's options checked at resolution)."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise UsageError("env_mix must be a mapping {env_id: {n_envs: N, env_kwargs: {...}}}")
+    out: dict[str, dict[str, Any]] = {}
+    for env_id, part in value.items():
+        if not isinstance(part, dict) or set(part) - {"n_envs", "env_kwargs"} or "n_envs" not in part:
+            raise UsageError(f"env_mix: {env_id} = {part!r} must be a mapping with n_envs (a positive integer) and "
+                             f"optionally env_kwargs (a mapping)")
+        n = _positive_int(f"env_mix: {env_id}: n_envs").func(part["n_envs"])
+        kw = _mapping(f"env_mix: {env_id}: env_kwargs", "a mapping").func(part.get("env_kwargs"))
+        out[str(env_id)] = {"n_envs": n, "env_kwargs": dict(kw)}
+    return out
+
+
+def resolve_env_mix(env_id: str, env_kwargs: dict[str, Any], n_envs: int, mix: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The mixture's parts with their options checked: each part takes the agent-side options of the
+    main env (what the policy does and sees must be one thing) and may not set others; the main env
+    keeps ``n_envs`` minus the parts' rows (at least one)."""
+    from ..evaluate import AGENT_OPTIONS
+
+    out: dict[str, Any] = {}
+    for part_id, part in mix.items():
+        if part_id == env_id:
+            raise UsageError(f"env_mix: {part_id} is the main env id (--env-id); give its rows with n_envs")
+        kw = dict(part["env_kwargs"])
+        differ = sorted(k for k in AGENT_OPTIONS if k in kw and k in env_kwargs and kw[k] != env_kwargs[k])
+        if differ:
+            raise UsageError(f"env_mix: {part_id}: {', '.join(differ)} differ from env_kwargs: options of the agent (how it acts "
+                             f"and what it observes) must be the same for every part; leave them out, the part takes env_kwargs'")
+        kw = {**{k: env_kwargs[k] for k in AGENT_OPTIONS if k in env_kwargs}, **kw}
+        check_env_kwargs(part_id, kw)
+        out[part_id] = {"n_envs": part["n_envs"], "env_kwargs": plain(kw)}
+    rest = n_envs - sum(p["n_envs"] for p in out.values())
+    if mix and rest < 1:
+        raise UsageError(f"env_mix: the parts take {n_envs - rest} rows of n_envs = {n_envs}; the main env "
+                         f"{env_id} needs at least one (raise n_envs)")
+    return out
+
+
 def _no_bool(value: Any) -> Any:
     if isinstance(value, bool):
         raise ValueError("a boolean is not a number")
@@ -228,6 +270,8 @@ def section_model(algo: str) -> type[BaseModel]:
         "frame_stack": (Annotated[int, _positive_int("frame_stack")], None),
         "normalize": (Annotated[Any, BeforeValidator(_normalize)], None),
         "env_kwargs": (Annotated[dict[str, Any], _mapping("env_kwargs", "a mapping")], None),
+        # drill-env's extension: rows of other ids in the same batch, {env_id: {n_envs: N, env_kwargs: {...}}}
+        "env_mix": (Annotated[dict[str, Any], BeforeValidator(_env_mix)], None),
     }
     for name in algo_hyperparameter_names(algo):
         if name in fields:
@@ -376,6 +420,7 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     if normalize and "gamma" in section and "gamma" not in normalize:
         normalize = dict(normalize, gamma=section["gamma"])  # as rl-zoo3: reward normalisation uses the algorithm's gamma
     policy_kwargs = section.pop("policy_kwargs", {}) or {}
+    env_mix = resolve_env_mix(env_id, env_kwargs, int(n_envs), section.pop("env_mix", None) or {})
     eval_freq = args.eval_freq if args.eval_freq is not None else max(n_envs, _round_to(total // 40, n_envs))
     ckpt_freq = args.checkpoint_freq if args.checkpoint_freq is not None else max(n_envs, _round_to(total // 20, n_envs))
     return {
@@ -387,6 +432,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         "seed": args.seed,
         "total_timesteps": int(total),
         "n_envs": int(n_envs),
+        # rows of other ids in the batch (drill-env's extension of the rl-zoo3 layout), the main id takes the rest
+        "env_mix": env_mix,
         "vec_env": args.vec_env,
         "policy": policy,
         "frame_stack": int(frame_stack) if frame_stack and frame_stack > 1 else None,
@@ -439,6 +486,9 @@ def write_config(run_dir: Path, cfg: dict[str, Any]) -> None:
     header = ("# Resolved hyperparameters of this run in the rl-zoo3 layout:\n"
               f"#   python -m rl_zoo3.train --algo {cfg['algo']} --env {cfg['env_id']} --gym-packages drill_env "
               f"--conf-file {run_dir / 'hyperparams.yaml'}\n")
+    if cfg.get("env_mix"):
+        header += (f"# rl-zoo3 builds {cfg['env_id']} alone: the run's other rows ({', '.join(cfg['env_mix'])}, env_mix in "
+                   f"config.yaml) are drill-env's extension of the layout, which only train.py reads\n")
     (run_dir / "hyperparams.yaml").write_text(header + yaml.safe_dump(zoo, sort_keys=False))
 
 

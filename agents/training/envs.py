@@ -53,11 +53,42 @@ def stack_frames(cfg: dict[str, Any], venv: VecEnv) -> VecEnv:
     return VecFrameStack(venv, k) if k else venv
 
 
+def _mixture_parts(cfg: dict[str, Any], n_total: int, main_kwargs: dict[str, Any]) -> list[tuple[str, int, dict[str, Any]]]:
+    """(env id, rows, options) of each part of the batch: the main id first, then ``env_mix``'s ids,
+    with ``n_total`` rows shared in the configured proportions (each part at least one row)."""
+    mix = cfg.get("env_mix") or {}
+    if not mix:
+        return [(cfg["env_id"], n_total, main_kwargs)]
+    shares = {k: p["n_envs"] for k, p in mix.items()}
+    if n_total == cfg["n_envs"]:
+        rows = shares
+    else:  # the evaluation batch: the same proportions
+        rows = {k: max(1, round(n_total * v / cfg["n_envs"])) for k, v in shares.items()}
+    n_main = max(1, n_total - sum(rows.values()))
+    return [(cfg["env_id"], n_main, main_kwargs)] + [(k, rows[k], mix[k]["env_kwargs"]) for k in mix]
+
+
+def _make_batch(cfg: dict[str, Any], n_total: int, seed: int, main_kwargs: dict[str, Any], num_threads: int = 1) -> VecEnv:
+    """The batch of the main env id, or with ``env_mix`` a ``ConcatVecEnv`` of its parts (row ``i`` seeded ``seed + i``)."""
+    parts = _mixture_parts(cfg, n_total, main_kwargs)
+    if len(parts) == 1:
+        return make_vec_env(cfg["vec_env"], cfg["env_id"], n_total, seed, main_kwargs, num_threads)
+    from drill_env.sb3 import ConcatVecEnv
+
+    built, start = [], 0
+    for env_id, n, kw in parts:
+        built.append(make_vec_env(cfg["vec_env"], env_id, n, seed + start, kw, num_threads))
+        start += n
+    return ConcatVecEnv(built)
+
+
 def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[VecEnv, VecEnv | None]:
     """(training env, evaluation env or None), both VecMonitor + VecNormalize when configured, then
-    VecFrameStack when ``frame_stack`` is set."""
+    VecFrameStack when ``frame_stack`` is set. With ``env_mix`` each is a ``ConcatVecEnv`` of the main
+    id's rows and the other ids' (the evaluation batch in the same proportions; ``eval.env_kwargs``
+    apply to the main id's rows)."""
     kw = cfg["env_kwargs"]
-    venv: VecEnv = VecMonitor(make_vec_env(cfg["vec_env"], cfg["env_id"], cfg["n_envs"], seed, kw, cfg["numba_threads"]))
+    venv: VecEnv = VecMonitor(_make_batch(cfg, cfg["n_envs"], seed, kw, cfg["numba_threads"]))
     norm = cfg["normalize"]
     if norm:
         venv = VecNormalize(venv, training=True, **norm)
@@ -65,7 +96,7 @@ def build_envs(cfg: dict[str, Any], seed: int, eval_env: bool = True) -> tuple[V
     if eval_env and cfg["eval"]["freq"] > 0:
         n_eval = max(1, min(cfg["eval"]["episodes"], 16))
         eval_kw = {**kw, **(cfg["eval"].get("env_kwargs") or {})}
-        base = make_vec_env(cfg["vec_env"], cfg["env_id"], n_eval, cfg["eval"]["seed"], eval_kw)
+        base = _make_batch(cfg, n_eval, cfg["eval"]["seed"], eval_kw)
         ev = VecMonitor(ReseedOnReset(base, cfg["eval"]["seed"]))
         if norm:
             ev = VecNormalize(ev, training=False, norm_obs=norm.get("norm_obs", True), norm_reward=False,

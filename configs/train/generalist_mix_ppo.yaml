@@ -1,0 +1,47 @@
+# The generalist on a mixed batch: PPO on top of the Z-torque drive, half of its rows on the generator's
+# wells (a pool of 256, well_pool_seed 0) and half on the paper string with DrillString-v0's scenario
+# ranges, the realism knobs drawn per episode on both (domain randomisation): set-point latency 0-0.5 s,
+# telemetry delay of the downhole entries 0-3 s, sensor noise sigma 0-0.05 (observation units).
+#   python train.py --algo ppo --env-id DrillStringWells-v0 --config configs/train/generalist_mix_ppo.yaml \
+#       --eval-env-kwargs '{"well_pool": 16, "well_pool_seed": 1}' --seed S
+# Why the paper string is in the batch: six of the benchmark's nine groups are the paper string under a
+# condition (latency, telemetry delay, mistuning, high weight), and agents trained on generated wells
+# alone scored below constant set-points there; the wells groups draw wells no training row sees.
+# Exploration and step size are those of the low-exploration variant of configs/train/generalist_ppo.yaml
+# (log_std_init -2, learning rate 3e-4), the best of the variants compared (see docs, "Agents that generalise").
+# Model selection: checkpoints every 5 % of the run, scored by agents.benchmark on the validation seeds
+# (--seed-offset 500: wells and scenarios the suite never draws); EvalCallback's best_model.zip is kept too.
+
+DrillStringWells-v0:
+  n_timesteps: !!float 8e6
+  n_envs: 32              # 16 rows of wells + 16 rows of the paper string (env_mix)
+  policy: MlpPolicy
+  normalize: "dict(norm_obs=True, norm_reward=True)"
+  n_steps: 128            # 32 x 128 = 4096 intervals per update
+  batch_size: 512
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.1
+  target_kl: 0.02
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(log_std_init=-2.0, net_arch=dict(pi=[128, 128], vf=[128, 128]))"
+  env_kwargs:
+    drive: z_torque
+    control_dt: 0.1
+    max_episode_steps: 300
+    well_pool: 256
+    well_pool_seed: 0
+    setpoint_latency_range: [0.0, 0.5]
+    telemetry_delay_range: [0.0, 3.0]
+    obs_noise_range: [0.0, 0.05]
+  env_mix:                # drill-env's extension: rows of another id in the same batch (agent options shared)
+    DrillString-v0:
+      n_envs: 16
+      env_kwargs:
+        setpoint_latency_range: [0.0, 0.5]
+        telemetry_delay_range: [0.0, 3.0]
+        obs_noise_range: [0.0, 0.05]
