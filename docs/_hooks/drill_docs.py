@@ -1,0 +1,181 @@
+"""MkDocs hooks of the drill-env site (``hooks:`` in mkdocs.yml).
+
+* The environments page is generated, not copied: the markers ``<!-- drill-env:... -->`` in
+  ``docs/environments.md`` become the registered ids (from Gymnasium's registry), each env class's
+  docstring (whose observation, reward and info tables come from ``drill_env.envs.spec``) and the
+  table of options (the fields of ``drill_env.envs.config.EnvConfig``).
+* The shipped agents' files under ``models/`` (figures, model cards) are added to the site, and a
+  link such as ``../models/ppo_ztorque/eval_curve.png`` (right on GitHub, from ``docs/``) is
+  rewritten to the copy in the site; ``<!-- drill-env:models -->`` becomes the table of shipped
+  agents, each with its model card when ``models/NAME/MODEL_CARD.md`` exists.
+* Sphinx roles of the docstrings (``:func:`x```) are shown as code.
+"""
+
+from __future__ import annotations
+
+import inspect
+import posixpath
+import re
+import sys
+import textwrap
+from pathlib import Path
+
+from mkdocs.structure.files import File, Files
+
+ROOT = Path(__file__).resolve().parents[2]
+MODELS = ROOT / "models"
+#: the files of ``models/NAME/`` that the site carries
+MODEL_FILES = ("*.png", "MODEL_CARD.md")
+
+_ROLE_MD = re.compile(r":(?:func|class|mod|data|meth|attr|exc|obj|py:\w+):`~?")
+_ROLE_HTML = re.compile(r":(?:func|class|mod|data|meth|attr|exc|obj):(<code>)~?")
+_LINK = re.compile(r"(\]\()((?:\.\./)+[^)\s#]+)")
+
+
+# ----------------------------------------------------------------------------------------- config
+def on_config(config):
+    # the site documents this checkout, whatever else is installed (MkDocs restores sys.path after
+    # loading a hook, so this is done here)
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    return config
+
+
+# ------------------------------------------------------------------------------------------ files
+def on_files(files: Files, config) -> Files:
+    for pattern in MODEL_FILES:
+        for path in sorted(MODELS.glob(f"*/{pattern}")):
+            uri = path.relative_to(ROOT).as_posix()
+            if files.get_file_from_path(uri) is None:
+                files.append(File.generated(config, uri, abs_src_path=str(path)))
+    return files
+
+
+# --------------------------------------------------------------------------------------- markdown
+def on_page_markdown(markdown: str, page, config, files: Files) -> str:
+    markdown = _rewrite_repo_links(markdown, page.file.src_uri, files)
+    if "<!-- drill-env:" in markdown:
+        for key, make in MARKERS.items():
+            marker = f"<!-- drill-env:{key} -->"
+            if marker in markdown:
+                markdown = markdown.replace(marker, make())
+    return _ROLE_MD.sub("`", markdown)
+
+
+def on_page_content(html: str, page, config, files: Files) -> str:
+    return _ROLE_HTML.sub(r"\1", html)
+
+
+def _rewrite_repo_links(markdown: str, src_uri: str, files: Files) -> str:
+    """``../models/X`` (relative to the page's place in the repository, ``docs/<src_uri>``) ->
+    the path of the site's copy of ``models/X``, relative to the page."""
+    here = posixpath.dirname(posixpath.join("docs", src_uri))
+
+    def sub(m: re.Match) -> str:
+        target = posixpath.normpath(posixpath.join(here, m.group(2)))
+        if target.startswith("models/") and files.get_file_from_path(target) is not None:
+            return m.group(1) + posixpath.relpath(target, posixpath.dirname(src_uri) or ".")
+        return m.group(0)
+
+    return _LINK.sub(sub, markdown)
+
+
+# ------------------------------------------------------------------------------ generated content
+def _demote(doc: str, levels: int) -> str:
+    return re.sub(r"^(#+) ", lambda m: "#" * (len(m.group(1)) + levels) + " ", doc, flags=re.M)
+
+
+def _docstring(obj) -> tuple[str, str]:
+    """The docstring without its first line (the summary, shown by the page) and dedented."""
+    doc = inspect.getdoc(obj) or ""
+    first, _, rest = doc.partition("\n")
+    return first.strip(), textwrap.dedent(rest).strip()
+
+
+def env_ids() -> str:
+    import gymnasium as gym
+
+    import drill_env  # noqa: F401  registers the ids
+    from drill_env.registration import ENV_IDS, WELLS_ENV_ID
+
+    rows = ["| id | entry point | native batched env (`vector_entry_point`) | `max_episode_steps` | registered keywords |",
+            "|---|---|---|---|---|"]
+    for env_id in [*ENV_IDS, WELLS_ENV_ID]:
+        s = gym.spec(env_id)
+        kw = ", ".join(f"`{k}={v!r}`" for k, v in s.kwargs.items())
+        rows.append(f"| `{env_id}` | `{s.entry_point}` | `{s.vector_entry_point}` | {s.max_episode_steps} | {kw} |")
+    return "\n".join(rows)
+
+
+def _env_section(cls, title: str) -> str:
+    summary, body = _docstring(cls)
+    return f"## {title}\n\n*{summary}*\n\n{_demote(body, 1)}\n"
+
+
+def env_drillstring() -> str:
+    from drill_env.envs.drill_string import DrillStringEnv
+
+    return _env_section(DrillStringEnv, "`DrillString-v0` and `DrillStringLumped-v0`")
+
+
+def env_wells() -> str:
+    from drill_env.envs.wells_env import DrillStringWellsEnv
+
+    return _env_section(DrillStringWellsEnv, "`DrillStringWells-v0`")
+
+
+def _type_name(annotation) -> str:
+    text = getattr(annotation, "__name__", None) if isinstance(annotation, type) else None
+    text = text or repr(annotation).replace("typing.", "")
+    return re.sub(r"\b(?:[a-z_]+\.)+([A-Z]\w*)", r"\1", text).replace("|", "\\|")
+
+
+def _constraints(field) -> str:
+    out = []
+    for m in field.metadata:
+        for attr, sym in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤")):
+            v = getattr(m, attr, None)
+            if v is not None:
+                out.append(f"{sym} {v:g}")
+    return ", ".join(out)
+
+
+def env_options() -> str:
+    from drill_env.envs.config import EnvConfig
+
+    rows = ["| option | type | default | bounds | what |", "|---|---|---|---|---|"]
+    for name, field in EnvConfig.model_fields.items():
+        what = (field.description or "").replace("|", "\\|")
+        rows.append(f"| `{name}` | `{_type_name(field.annotation)}` | `{field.default!r}` | {_constraints(field)} | {what} |")
+    return "\n".join(rows)
+
+
+def _model_config(path: Path) -> dict:
+    import yaml
+
+    try:
+        return yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return {}
+
+
+def models_table() -> str:
+    rows = ["| agent | algorithm | env | env options | trained on | files | model card |", "|---|---|---|---|---|---|---|"]
+    for d in sorted(p for p in MODELS.iterdir() if p.is_dir()):
+        cfg = _model_config(d / "config.yaml")
+        kw = ", ".join(f"`{k}={v!r}`" for k, v in (cfg.get("env_kwargs") or {}).items())
+        figures = [f"[{p.stem}](models/{d.name}/{p.name})" for p in sorted(d.glob("*.png"))]
+        card = f"[model card](models/{d.name}/MODEL_CARD.md)" if (d / "MODEL_CARD.md").exists() else "not yet: see the text on this page"
+        trained = str(cfg.get("trained_on", "")).replace("|", "\\|") or "–"
+        rows.append(f"| `models/{d.name}` | {cfg.get('algo', '–')} | `{cfg.get('env_id', '–')}` | {kw or '–'} | {trained} | "
+                    f"{', '.join(figures) or '–'} | {card} |")
+    return "\n".join(rows)
+
+
+MARKERS = {
+    "env-ids": env_ids,
+    "env-drillstring": env_drillstring,
+    "env-wells": env_wells,
+    "env-options": env_options,
+    "models": models_table,
+}
