@@ -1,0 +1,92 @@
+"""The documentation site (mkdocs.yml, docs/) builds with no warning, and the README stays a short
+front page whose links resolve and whose figures and tables live on the site's pages."""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+README = (ROOT / "README.md").read_text()
+
+
+def nav_pages(nav):
+    for item in nav:
+        if isinstance(item, str):
+            yield item
+        else:
+            for value in item.values():
+                yield from ([value] if isinstance(value, str) else nav_pages(value))
+
+
+def pages():
+    return sorted(p for p in DOCS.rglob("*.md") if "_hooks" not in p.parts)
+
+
+def test_site_builds_with_no_warning(tmp_path):
+    """--strict turns every warning into a failure: a broken link or anchor, a nav entry without a
+    page, a docstring that mkdocstrings cannot parse, an error of the hook that generates pages."""
+    pytest.importorskip("mkdocs", reason='the docs extra: pip install -e ".[docs]"')
+    site = tmp_path / "site"
+    r = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)], cwd=ROOT,
+                       capture_output=True, text=True, env={**os.environ, "NO_MKDOCS_2_WARNING": "1"})
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "WARNING" not in r.stderr, r.stderr
+    html = (site / "environments.html").read_text()
+    # generated from the code, not copied: every observation name and every option is on the page
+    from drill_env.envs.config import EnvConfig
+    from drill_env.envs.spec import OBSERVATIONS
+
+    for o in OBSERVATIONS:
+        assert o.name in html
+    for name in EnvConfig.model_fields:
+        assert f"<code>{name}</code>" in html, name
+    assert "drill-env:" not in html  # every marker replaced
+    for page in ("api/simulate.html", "api/config.html", "api/envs.html", "api/sb3.html", "api/wells.html",
+                 "api/agents.html", "api/evaluation.html", "api/benchmark.html"):
+        assert "doc-heading" in (site / page).read_text(), page  # mkdocstrings rendered the objects
+    for png in ("models/ppo_ztorque/eval_curve.png", "paper_case_15kN_120rpm.png"):
+        assert (site / png).is_file()
+
+
+def test_every_page_is_in_the_nav():
+    nav = set(nav_pages(yaml.safe_load((ROOT / "mkdocs.yml").read_text())["nav"]))
+    missing = [str(p.relative_to(DOCS)) for p in pages() if str(p.relative_to(DOCS)) not in nav]
+    assert not missing, f"pages not in the nav of mkdocs.yml: {missing}"
+
+
+def test_every_figure_is_on_a_page():
+    text = "\n".join(p.read_text() for p in pages())
+    for png in sorted(DOCS.glob("*.png")):
+        assert f"]({png.name})" in text or f"](../{png.name})" in text, f"{png.name} is on no page"
+    # and every figure the README shows is on a page too
+    for src in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README):
+        name = src.split("/")[-1]
+        assert name in text, f"README figure {src} is on no page"
+
+
+def test_readme_links_resolve():
+    links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", README)
+    assert links
+    for link in links:
+        if "://" in link:
+            continue
+        assert (ROOT / link).exists(), f"README links to {link}, which does not exist"
+
+
+def test_readme_is_a_short_front_page():
+    lines = README.splitlines()
+    assert len(lines) <= 150, f"README.md has {len(lines)} lines"
+    assert "docs/paper_case_15kN_120rpm.png" in README
+    # a link to every page of the site's nav (the table of what is in the package)
+    nav = set(nav_pages(yaml.safe_load((ROOT / "mkdocs.yml").read_text())["nav"]))
+    for page in ("getting-started.md", "MODEL.md", "validation.md", "environments.md", "controllers.md", "training.md",
+                 "many-wells.md", "benchmark.md", "agents.md", "sweeps.md", "performance.md", "ARCHITECTURE.md",
+                 "changelog.md", "tutorials/index.md", "api/index.md"):
+        assert page in nav
+        assert f"(docs/{page})" in README, f"README does not link docs/{page}"
