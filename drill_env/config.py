@@ -82,6 +82,15 @@ class _Frozen(BaseModel):
 
 
 MAX_SECTION_ELEMENTS = 10_000  # the most linear elements one section may have
+#: the most elements of the whole string (each chain; the modes and the env's well context solve a dense
+#: eigenvalue problem of this size)
+MAX_ELEMENTS = 4_000
+#: the largest cost of a configuration: element-steps per simulated second, ``elements / dt`` (the paper
+#: mesh: 58 / 2 ms = 2.9e4; one core runs about 3e8 element-steps a second, so the limit is about a fifth
+#: of a CPU second per simulated second)
+MAX_STEP_RATE = 5e7
+#: element-steps per CPU second of the integrator on one core (the estimate in the cost message)
+STEP_RATE_PER_CPU_S = 3e8
 
 
 class SectionConfig(_Frozen):
@@ -169,11 +178,22 @@ class StringConfig(_Frozen):
 
 
 class MaterialConfig(_Frozen):
-    """Steel of the string."""
+    """Steel of the string (an isotropic material: Poisson's ratio ``ν = E/(2G) − 1`` in [0, 0.5),
+    i.e. ``E/3 < G <= E/2``; steel: 0.30)."""
 
-    E: float = Field(200e9, gt=0, description="Young's modulus [Pa]")
-    G: float = Field(77e9, gt=0, description="shear modulus [Pa]")
-    rho: float = Field(8000.0, gt=0, description="density [kg/m^3]")
+    E: float = Field(200e9, gt=0, le=1e12, description="Young's modulus [Pa]")
+    G: float = Field(77e9, gt=0, le=1e12, description="shear modulus [Pa]")
+    rho: float = Field(8000.0, gt=0, le=30000.0, description="density [kg/m^3]")
+
+    @model_validator(mode="after")
+    def _poisson(self) -> MaterialConfig:
+        nu = self.E / (2.0 * self.G) - 1.0
+        if not 0.0 <= nu < 0.5:
+            raise ValueError(
+                f"G = {self.G:g} Pa with E = {self.E:g} Pa gives Poisson's ratio E/(2G) - 1 = {nu:.3g}, not a solid's "
+                f"(valid range: E/3 < G <= E/2, i.e. {self.E / 3:.4g} < G <= {self.E / 2:.4g} Pa for this E; steel: G = 0.385 E)"
+            )
+        return self
 
 
 #: configuration keys that once existed, and what replaced them (a file or override naming one is refused)
@@ -214,10 +234,10 @@ class BitConfig(_Frozen):
 class RockConfig(_Frozen):
     """Rock and bit–rock interface."""
 
-    epsilon: float = Field(60e6, gt=0, description="intrinsic specific energy ε [Pa]")
-    zeta: float = Field(0.6, gt=0, description="cutting-force inclination number ζ [-]")
-    sigma: float = Field(60e6, ge=0, description="contact strength σ at the wear flats [Pa]")
-    mu: float = Field(0.6, ge=0, description="wear-flat friction coefficient μ [-]")
+    epsilon: float = Field(60e6, gt=0, le=1e10, description="intrinsic specific energy ε [Pa]")
+    zeta: float = Field(0.6, gt=0, le=5.0, description="cutting-force inclination number ζ [-]")
+    sigma: float = Field(60e6, ge=0, le=1e10, description="contact strength σ at the wear flats [Pa]")
+    mu: float = Field(0.6, ge=0, le=5.0, description="wear-flat friction coefficient μ [-]")
 
 
 class DampingConfig(_Frozen):
@@ -319,6 +339,19 @@ class DrillConfig(_Frozen):
 
     @model_validator(mode="after")
     def _physics(self) -> DrillConfig:
+        secs = self.string.sections
+        widest = max(range(len(secs)), key=lambda i: secs[i].r_outer)
+        if secs[widest].r_outer >= self.bit.radius:
+            raise ValueError(
+                f"string.sections.{widest}.r_outer = {secs[widest].r_outer} m is not below bit.radius = {self.bit.radius} m: "
+                f"the string must fit in the hole the bit drills (valid range: r_outer < bit.radius)"
+            )
+        total = sum(x.elements for x in secs)
+        if total > MAX_ELEMENTS:
+            raise ValueError(
+                f"string.sections: {total} elements in all ({', '.join(str(x.elements) for x in secs)}) "
+                f"(valid range: at most {MAX_ELEMENTS} in all; coarsen the mesh with fewer elements or a longer element_length)"
+            )
         if self.operation.mud_density >= self.material.rho:
             raise ValueError(
                 f"operation.mud_density = {self.operation.mud_density} kg/m^3 must be below the "
@@ -333,6 +366,14 @@ class DrillConfig(_Frozen):
                 f"(valid range: wob_kn > {wfs / 1e3:.4g})"
             )
         weight = self.string_weight
+        if wfs >= weight:  # no weight-on-bit both drills and leaves a positive hook load: name the culprits
+            raise ValueError(
+                f"no weight-on-bit can drill: the wear-flat threshold W_fs = a ℓ σ = {wfs / 1e3:.4g} kN (bit.radius, "
+                f"bit.wear_flat_length, rock.sigma) is not below the buoyed string weight {weight / 1e3:.4g} kN "
+                f"(string.sections, material.rho, operation.gravity = {self.operation.gravity:g} m/s^2, "
+                f"operation.mud_density = {self.operation.mud_density:g} kg/m^3); the valid range W_fs < wob_kn < weight is "
+                f"empty: lower the threshold or make the string heavier"
+            )
         if self.operation.wob_kn * 1e3 >= weight:
             raise ValueError(
                 f"operation.wob_kn = {self.operation.wob_kn} kN is not below the buoyed string "
@@ -349,6 +390,15 @@ class DrillConfig(_Frozen):
                 f"numerics.dt = {self.numerics.dt:g} s is above the explicit integrator's stability "
                 f"limit for this mesh ({self.numerics.stability_safety:g} × critical step "
                 f"{dt_crit:.4g} s; valid range: 0 < dt <= {limit:.4g} s); refine dt or coarsen the mesh"
+            )
+        n_el = total if self.model == "fe" else 2
+        rate = n_el / self.numerics.dt
+        if rate > MAX_STEP_RATE:
+            raise ValueError(
+                f"numerics.dt = {self.numerics.dt:.4g} s on {n_el} elements (string.sections) costs {rate:.3g} element-steps "
+                f"per simulated second, about {rate / STEP_RATE_PER_CPU_S:.3g} CPU s per simulated second "
+                f"(valid range: elements / dt <= {MAX_STEP_RATE:g}); coarsen the mesh (a finer one also needs a smaller "
+                f"step) or take a larger dt"
             )
         return self
 
@@ -473,11 +523,24 @@ def set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
     last = parts[-1]
     if isinstance(node, list):
         node[int(last)] = value
+    elif last in _MESH_KEYS and isinstance(node, dict) and "r_outer" in node:
+        _set_mesh(node, last, value)
     else:
         # every key of the schema is present after model_dump, so a missing one is unknown
         if not isinstance(node, dict) or last not in node:
             raise ConfigError(f"unknown configuration path {dotted!r}")
         node[last] = value
+
+
+_MESH_KEYS = ("elements", "element_length")
+
+
+def _set_mesh(section: dict[str, Any], key: str, value: Any) -> None:
+    """A section's mesh given anew in an override: ``element_length`` (absent from a dump, which holds
+    the resolved count) replaces the count, which is re-resolved; ``elements`` replaces a target."""
+    other = _MESH_KEYS[1 - _MESH_KEYS.index(key)]
+    section.pop(other, None)
+    section[key] = value
 
 
 def _merge(base: dict[str, Any], upd: Mapping[str, Any], prefix: str = "") -> None:

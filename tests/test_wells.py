@@ -34,7 +34,7 @@ def _stable(cfg) -> bool:
 
 # ---------------------------------------------------------------- element_length and dt: auto
 @pytest.mark.parametrize("length, h, expected", [(1000.0, 20.0, 50), (1000.0, 21.0, 48), (200.0, 20.0, 10), (5.0, 20.0, 1),
-                                                 (1000.0, 1000.0 / 3.0, 3), (1000.0, 0.1, 10_000)])
+                                                 (1000.0, 1000.0 / 3.0, 3), (1000.0, 5.0, 200)])
 def test_element_length_counts(length, h, expected):
     cfg = make_config({"string": {"sections": [_section(length=length, element_length=h),
                                                _section(name="bha", length=200.0, r_outer=0.0762, r_inner=0.0286, elements=10)]},
