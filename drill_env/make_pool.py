@@ -18,7 +18,10 @@ import sys
 from collections import Counter
 from collections.abc import Iterable
 
+from ._cli import user_errors
 
+
+@user_errors("python -m drill_env.make_pool")
 def main(argv: Iterable[str] | None = None) -> int:
     from ._cli import HelpFormatter, output_file_problem
 
@@ -42,7 +45,7 @@ def main(argv: Iterable[str] | None = None) -> int:
     problem = output_file_problem(a.out, "--out", make_parents=True)
     if problem:
         p.error(problem)
-    ranges = {}
+    ranges: dict = {}
     if a.ranges:
         try:
             ranges = json.loads(a.ranges)
@@ -52,8 +55,10 @@ def main(argv: Iterable[str] | None = None) -> int:
             p.error("--ranges must be a JSON object, e.g. '{\"depth_m\": [1000, 3000]}'")
         ranges = {k: tuple(v) if isinstance(v, list) else v for k, v in ranges.items()}
     from .config import ConfigError
+    from .wells import check_ranges
 
     try:
+        check_ranges(ranges)  # before any well is drawn
         wells = draw_pool(a.n, a.seed, progress=not a.no_progress, cache=not a.no_cache, **ranges)
     except ConfigError as exc:
         p.error(f"--ranges: {exc}")

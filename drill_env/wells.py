@@ -24,13 +24,15 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 from . import integrator as ig
-from .config import ConfigError, DrillConfig, make_config
+from .config import MAX_ELEMENTS, ConfigError, DrillConfig, _format_error, make_config, reject_bool
 from .constants import derived_constants, wear_flat_threshold
 from .fem import build_model, natural_frequencies, steady_state
 from .metrics import dominant_frequency
@@ -64,6 +66,10 @@ __all__ = [
     "well_context",
     "describe_config",
     "REGIMES",
+    "WellRanges",
+    "RANGE_LIMITS",
+    "MAX_DRAWS",
+    "check_ranges",
 ]
 
 INCH = 0.0254  # [m]
@@ -197,6 +203,118 @@ DEFAULT_RANGES: dict[str, Any] = {
     "horizon_s": WARMUP_HORIZON,  # the first stick must come within it [s]
     "element_length": ELEMENT_LENGTH,  # [m]
 }
+
+
+#: the valid values of each (low, high) range of the generator: (smallest low, largest high, whether low
+#: must exceed the smallest rather than reach it, unit). They keep a draw physical (a wear-flat threshold
+#: above zero, a weight-on-bit above it, a mud lighter than steel) and its cost bounded
+RANGE_LIMITS: dict[str, tuple[float, float, bool, str]] = {
+    "depth_m": (100.0, 12000.0, False, "m"),
+    "bha_length_m": (1.0, 1000.0, False, "m"),
+    "epsilon_mpa": (1.0, 1000.0, False, "MPa"),
+    "sigma_over_epsilon": (0.0, 10.0, True, ""),
+    "mu": (0.0, 5.0, False, ""),
+    "wear_flat_mm": (0.0, 20.0, True, "mm"),
+    "zeta": (0.0, 5.0, True, ""),
+    "beta_torsional": (0.0, 1e-2, False, "s"),
+    "beta_axial": (0.0, 1e-2, False, "s"),
+    "mud_density": (0.0, 3000.0, False, "kg/m^3"),
+    "rpm": (1.0, 1000.0, False, "rev/min"),
+    "wob_factor": (1.0, 20.0, True, "x W_fs"),
+    "high_wob_factor": (1.0, 20.0, True, "x W_fs"),
+    "perturbation": (0.0, 2.0, False, "x rig speed"),
+}
+#: wells drawn (each with up to ``operating_point_attempts`` operating points) before :func:`draw_well`
+#: gives up with a :class:`ConfigError` naming the ranges (with the default ranges 23.7 % of the draws
+#: are redrawn, so 60 failures in a row do not happen)
+MAX_DRAWS = 60
+
+
+def _pair(name: str, value: Any) -> tuple[float, float]:
+    """A (low, high) range of the generator inside :data:`RANGE_LIMITS` (``ValueError`` naming it, else)."""
+    lo_lim, hi_lim, open_lo, unit = RANGE_LIMITS[name]
+    rng = f"{lo_lim:g} {'<' if open_lo else '<='} low <= high <= {hi_lim:g}{' ' + unit if unit else ''}"
+    ok = (isinstance(value, (list, tuple)) and len(value) == 2
+          and all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_)) for x in value))
+    if not ok:
+        raise ValueError(f"{name} = {value!r} must be a (low, high) pair of numbers (valid range: {rng})")
+    lo, hi = float(value[0]), float(value[1])
+    inside = (lo > lo_lim if open_lo else lo >= lo_lim) and lo <= hi <= hi_lim
+    if not (math.isfinite(lo) and math.isfinite(hi) and inside):
+        raise ValueError(f"{name} = {value!r} is out of range (valid range: {rng})")
+    return lo, hi
+
+
+class WellRanges(BaseModel):
+    """The generator's ranges (:data:`DEFAULT_RANGES`), validated: every (low, high) pair inside
+    :data:`RANGE_LIMITS`, the pipes from :data:`PIPES`, shares in [0, 1], and a bounded search (attempts,
+    horizon, a mesh of at most :data:`drill_env.config.MAX_ELEMENTS` elements on the deepest well)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
+
+    depth_m: tuple[float, float] = DEFAULT_RANGES["depth_m"]
+    bha_length_m: tuple[float, float] = DEFAULT_RANGES["bha_length_m"]
+    pipes: tuple[str, ...] = DEFAULT_RANGES["pipes"]
+    epsilon_mpa: tuple[float, float] = DEFAULT_RANGES["epsilon_mpa"]
+    sigma_over_epsilon: tuple[float, float] = DEFAULT_RANGES["sigma_over_epsilon"]
+    mu: tuple[float, float] = DEFAULT_RANGES["mu"]
+    wear_flat_mm: tuple[float, float] = DEFAULT_RANGES["wear_flat_mm"]
+    zeta: tuple[float, float] = DEFAULT_RANGES["zeta"]
+    beta_torsional: tuple[float, float] = DEFAULT_RANGES["beta_torsional"]
+    beta_axial: tuple[float, float] = DEFAULT_RANGES["beta_axial"]
+    mud_probability: float = Field(DEFAULT_RANGES["mud_probability"], ge=0, le=1, strict=True)
+    mud_density: tuple[float, float] = DEFAULT_RANGES["mud_density"]
+    rpm: tuple[float, float] = DEFAULT_RANGES["rpm"]
+    wob_factor: tuple[float, float] = DEFAULT_RANGES["wob_factor"]
+    high_weight_share: float = Field(DEFAULT_RANGES["high_weight_share"], ge=0, le=1, strict=True)
+    high_wob_factor: tuple[float, float] = DEFAULT_RANGES["high_wob_factor"]
+    perturbation: tuple[float, float] = DEFAULT_RANGES["perturbation"]
+    operating_point_attempts: int = Field(DEFAULT_RANGES["operating_point_attempts"], ge=1, le=100, strict=True)
+    horizon_s: float = Field(DEFAULT_RANGES["horizon_s"], ge=1.0, le=3600.0, strict=True)
+    element_length: float = Field(DEFAULT_RANGES["element_length"], ge=1.0, le=500.0, strict=True)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_bool(cls, value: Any, info: ValidationInfo) -> Any:
+        if info.field_name in RANGE_LIMITS:
+            return _pair(info.field_name, value)
+        return reject_bool(cls, value, info)
+
+    @field_validator("pipes", mode="before")
+    @classmethod
+    def _pipes(cls, value: Any) -> Any:
+        if isinstance(value, str) or not isinstance(value, (list, tuple)) or not value:
+            raise ValueError(f"pipes = {value!r} must be a non-empty list of drill-pipe sizes (valid: {', '.join(PIPES)})")
+        for p in value:
+            if p not in PIPES:
+                raise ValueError(f"pipe {p!r} is not in the table (valid: {', '.join(PIPES)})")
+        return tuple(value)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> WellRanges:
+        if self.depth_m[0] < self.bha_length_m[1] + 100.0:
+            raise ValueError(f"depth_m = {self.depth_m!r} must start at least 100 m below the longest BHA "
+                             f"(bha_length_m = {self.bha_length_m!r}; valid range: depth_m low >= {self.bha_length_m[1] + 100.0:g} m)")
+        n = 2 * math.ceil(self.depth_m[1] / self.element_length)
+        if n > MAX_ELEMENTS:
+            raise ValueError(f"element_length = {self.element_length!r} m meshes the deepest well (depth_m high = {self.depth_m[1]:g} m) "
+                             f"with up to {n} elements (valid range: element_length >= {2 * self.depth_m[1] / MAX_ELEMENTS:.4g} m "
+                             f"for this depth, at most {MAX_ELEMENTS} elements)")
+        return self
+
+
+def check_ranges(ranges: Mapping[str, Any]) -> dict[str, Any]:
+    """The generator's ranges with ``ranges`` applied, validated (:class:`WellRanges`): a
+    :class:`ConfigError` naming the range, its value and the valid values."""
+    if not isinstance(ranges, Mapping):
+        raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(ranges).__name__}")
+    unknown = set(ranges) - set(DEFAULT_RANGES)
+    if unknown:
+        raise ConfigError(f"unknown well-generator range(s) {sorted(map(str, unknown))} (valid: {', '.join(DEFAULT_RANGES)})")
+    try:
+        return dict(WellRanges(**ranges))
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, WellRanges, "invalid well-generator range")) from None
 
 
 def warmup_perturbation(kappa: float, rpm: float, f1_hz: float) -> float:
@@ -409,25 +527,7 @@ def _u(rng: np.random.Generator, r: tuple[float, float]) -> float:
     return float(r[0] + (r[1] - r[0]) * rng.random())
 
 
-def _check_ranges(ranges: dict[str, Any]) -> dict[str, Any]:
-    unknown = set(ranges) - set(DEFAULT_RANGES)
-    if unknown:
-        raise ConfigError(f"unknown well-generator range(s) {sorted(unknown)} (valid: {', '.join(DEFAULT_RANGES)})")
-    r = {**DEFAULT_RANGES, **ranges}
-    for key, val in r.items():
-        default = DEFAULT_RANGES[key]
-        if isinstance(default, tuple) and default and isinstance(default[0], float):
-            lo, hi = val
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
-                raise ConfigError(f"well-generator range {key} = {val!r} must be a (low, high) pair with 0 <= low <= high")
-    lo, hi = r["depth_m"]
-    if lo < r["bha_length_m"][1] + 100.0:
-        raise ConfigError(f"depth_m = {r['depth_m']!r} must start at least 100 m below the longest BHA "
-                          f"(bha_length_m = {r['bha_length_m']!r})")
-    for p in r["pipes"]:
-        if p not in PIPES:
-            raise ConfigError(f"pipe {p!r} is not in the table (valid: {', '.join(PIPES)})")
-    return r
+_check_ranges = check_ranges
 
 
 def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConfig, dict[str, Any]]:
@@ -462,7 +562,10 @@ def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConf
         # a placeholder operating point the configuration accepts (replaced once one is chosen)
         "operation": {"mud_density": rho_mud, "wob_kn": 1.5 * eps * 0.5 * bit_in * INCH * wf * (sigma / eps) / 1e3 + 1.0, "rpm": 60.0},
     }
-    cfg = make_config(data)
+    try:
+        cfg = make_config(data)
+    except ConfigError as exc:
+        raise ConfigError(f"the well-generator ranges drew a well whose configuration is invalid (narrow the ranges): {exc}") from None
     desc = {
         "length_m": float(cfg.string.length),
         "pipe": pipe.name,
@@ -497,17 +600,22 @@ def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **
     a runaway (:attr:`WarmupResult.runaway`: an ROP or a bit speed far above the set-points') nor a stall
     (one stick longer than :data:`STALL_PERIODS` first-mode periods); a
     first-mode draw must not lift off before it sticks (the env's warm-up redraws those). A well
-    with no such point is redrawn.
+    with no such point is redrawn, at most :data:`MAX_DRAWS` times: then a :class:`ConfigError` says
+    that these ranges give no well with stick-slip.
     """
     r = _check_ranges(ranges)
     stats = _stats if _stats is not None else {}
-    while True:
+    for _ in range(MAX_DRAWS):
         cfg, desc = _draw_string(rng, r)
         high = bool(rng.random() < r["high_weight_share"])
         well = _operating_point(rng, cfg, desc, high, r, stats)
         if well is not None:
             return well
         stats["redraws"] = stats.get("redraws", 0) + 1
+    given = ", ".join(f"{k}={v!r}" for k, v in ranges.items()) or "the default ranges"
+    raise ConfigError(f"well-generator ranges ({given}): no well with torsional stick-slip in {MAX_DRAWS} draws of "
+                      f"{r['operating_point_attempts']} operating points each (none stuck within horizon_s = {r['horizon_s']:g} s "
+                      f"without a runaway or a stall); widen the ranges (e.g. perturbation, horizon_s, wob_factor)")
 
 
 def find_operating_point(cfg: DrillConfig, rng: np.random.Generator, high_weight: bool = False, **ranges: Any) -> Well | None:
