@@ -219,7 +219,10 @@ class DrillStringVectorEnv(VectorEnv):
             raise ResetNeeded("step() was called before reset(): call reset(seed=...) to start the episodes of the batch")
         a = self._act
         try:
-            a[:] = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+            arr = np.asarray(actions)
+            if arr.dtype.kind not in "fiu":  # complex, boolean, text: refused rather than converted
+                raise TypeError
+            a[:] = arr.astype(np.float64, copy=False).reshape(self.num_envs, 2)
         except (ValueError, TypeError):
             raise ValueError(bad_action_message(actions, (self.num_envs, 2), "actions")) from None
         kernel = K.env_step_batch if self.num_threads == 1 else self._parallel_kernel()

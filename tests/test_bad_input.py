@@ -151,9 +151,9 @@ def test_env_options_finite_and_not_boolean(kwargs, match):
     "yaml_text, match",
     [
         ("bit:\n  blades: true\n", r"bit\.blades: a number is needed, not a boolean; got True \(valid range: >= 1 and <= 64\)"),
-        ("material:\n  G: .inf\n", r"material\.G: Input should be a finite number; got inf \(valid range: > 0\)"),
+        ("material:\n  G: .inf\n", r"material\.G: Input should be a finite number; got inf \(valid range: > 0 and <= 1e\+12\)"),
         ("operation:\n  rpm: .nan\n", r"operation\.rpm: Input should be a finite number; got nan \(valid range: > 0 and <= 1000\)"),
-        ("rock:\n  mu: .nan\n", r"rock\.mu: Input should be a finite number; got nan \(valid range: >= 0\)"),
+        ("rock:\n  mu: .nan\n", r"rock\.mu: Input should be a finite number; got nan \(valid range: >= 0 and <= 5\)"),
         ("operation:\n  rpm: 2000\n", r"operation\.rpm: .*; got 2000 \(valid range: > 0 and <= 1000\)"),
         ("string:\n  sections:\n  - {length: 10, r_outer: 0.1, r_inner: 0.05, elements: true}\n",
          r"string\.sections\.0\.elements: a number is needed, not a boolean; got True \(valid range: >= 1 and <= 10000\)"),
@@ -169,7 +169,7 @@ def test_config_values_finite_not_boolean_whole_range(tmp_path, yaml_text, match
 @pytest.mark.parametrize(
     "action, match",
     [
-        (["a", "b"], r"the entries of the action must be numbers \(shape \(2,\)\), got \['a', 'b'\]"),
+        (["a", "b"], r"the entries of the action must be real numbers \(shape \(2,\); not complex, boolean or text\), got \['a', 'b'\]"),
         ([1.0, 2.0, 3.0], r"action must have shape \(2,\), got shape \(3,\)"),
     ],
 )
@@ -181,7 +181,7 @@ def test_action_errors_say_what_is_wrong(env, action, match):
 
 def test_batched_action_errors_say_what_is_wrong(venv):
     venv.reset(seed=0, options={"warmup": False})
-    with pytest.raises(ValueError, match=r"the entries of the actions must be numbers \(shape \(2, 2\)\), got \[\['a', 'b'\], \['c', 'd'\]\]"):
+    with pytest.raises(ValueError, match=r"the entries of the actions must be real numbers \(shape \(2, 2\); not complex, boolean or text\), got \[\['a', 'b'\], \['c', 'd'\]\]"):
         venv.step([["a", "b"], ["c", "d"]])
     with pytest.raises(ValueError, match=r"actions must have shape \(2, 2\), got shape \(3,\)"):
         venv.step([0.0, 0.0, 0.0])

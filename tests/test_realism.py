@@ -151,11 +151,12 @@ def test_telemetry_period_holds_the_noise_of_each_update():
         np.testing.assert_array_equal(b[0][t, N_SURF:], a[0][10 * (t // 10), N_SURF:])
 
 
-def test_telemetry_period_with_surface_observations_only():
-    acts = _acts(5, 30)
-    a = _run(gym.make(LUMPED, downhole=False, obs_noise=0.1), 8, acts)
-    b = _run(gym.make(LUMPED, downhole=False, obs_noise=0.1, telemetry_period=0.5), 8, acts)
-    np.testing.assert_array_equal(a[0], b[0])
+def test_telemetry_options_with_surface_observations_only_are_refused():
+    # downhole=False leaves no downhole entry for them to act on: refused, not silently ignored
+    for kw in ({"telemetry_period": 0.5}, {"telemetry_delay": 0.02}, {"telemetry_delay_range": (0.0, 0.02)}):
+        name = next(iter(kw))
+        with pytest.raises(ConfigError, match=rf"{name} = .* acts on the downhole entries, and downhole=False leaves none"):
+            gym.make(LUMPED, downhole=False, obs_noise=0.1, **kw)
 
 
 # ------------------------------------------------------------------ batched == single, defaults unchanged

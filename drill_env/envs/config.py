@@ -47,22 +47,27 @@ def _check_range(name: str, r: Range, lo: float, hi: float) -> None:
 
 def check_scenario_value(name: str, x: float, lo: float, hi: float, *, open_lo: bool = False, open_hi: bool = False,
                          unit: str = "", why: str = "", what: str = "") -> None:
-    """Raise ``ValueError`` naming ``name`` (after ``what``, e.g. "reset option"), the value and the
+    """Raise :class:`ConfigError` (a ``ValueError``) naming ``name`` (after ``what``, e.g. "reset option"), the value and the
     valid interval unless ``x`` is a finite number inside it."""
     ok = (lo < x if open_lo else lo <= x) and (x < hi if open_hi else x <= hi)
     if not (math.isfinite(x) and ok):
         u = f" {unit}" if unit else ""
-        rng = f"{lo:.4g} {'<' if open_lo else '<='} {name} {'<' if open_hi else '<='} {hi:.4g}{u}"
+        if math.isinf(hi):  # no upper bound: not "<= inf"
+            rng = f"{name} {'>' if open_lo else '>='} {lo:.4g}{u}"
+        else:
+            rng = f"{lo:.4g} {'<' if open_lo else '<='} {name} {'<' if open_hi else '<='} {hi:.4g}{u}"
+        if lo >= hi if (open_lo or open_hi) else lo > hi:  # an empty interval: say what makes it so
+            why = f"the interval is empty{': ' + why if why else ''}"
         head = f"{what} {name}" if what else name
-        raise ValueError(f"{head} = {x!r}{u} is out of range (valid range: {rng}{'; ' + why if why else ''})")
+        raise ConfigError(f"{head} = {x!r}{u} is out of range (valid range: {rng}{'; ' + why if why else ''})")
 
 
 def whole_intervals(name: str, seconds: float, control_dt: float, hi: float) -> int:
-    """``seconds`` as a whole number of control intervals; ``ValueError`` naming ``name``, its value and the
+    """``seconds`` as a whole number of control intervals; :class:`ConfigError` naming ``name``, its value and the
     valid values unless it is one (to 1e-9 relative; ``0 <= seconds <= hi`` is checked by the field)."""
     k = int(round(seconds / control_dt))
     if abs(k * control_dt - seconds) > 1e-9 * control_dt:
-        raise ValueError(f"{name} = {seconds!r} s must be a whole multiple of control_dt = {control_dt:g} s "
+        raise ConfigError(f"{name} = {seconds!r} s must be a whole multiple of control_dt = {control_dt:g} s "
                          f"(valid: k × {control_dt:g} s with k = 0, 1, 2, … up to {hi:g} s)")
     return k
 
@@ -78,7 +83,7 @@ class EnvConfig(BaseModel):
         return reject_bool(cls, value, info)
 
     # ---- physics -------------------------------------------------------------------------
-    model: Literal["fe", "lumped"] = Field("fe", description="finite-element string or the lumped 2-DOF RGD model")
+    model: Literal["fe", "lumped"] = Field("fe", description="finite-element string or the lumped 2-DOF RGD model (a config stating another model is refused)")
     config: DrillConfig | str | None = Field(None, description="base physics configuration (DrillConfig or YAML path; default: paper case)")
     dt: float | None = Field(None, gt=0, description="integration step [s] (default: config, 2 ms)")
     rig: Literal["top_drive", "imposed"] = Field("top_drive", description="top drive with inertia and PI loop, or the paper's imposed rig speed")
@@ -168,7 +173,34 @@ class EnvConfig(BaseModel):
             raise ValueError(f"drive = {self.drive!r} needs rig = 'top_drive' (valid with rig='imposed': 'stiff')")
         if self.config is not None and isinstance(self.config, str) and not Path(self.config).is_file():
             raise ValueError(f"config = {self.config!r}: no such YAML file")
+        stated = stated_model(self.config)
+        if stated is not None and stated != self.model:
+            raise ValueError(
+                f"model = {self.model!r} (the env's; DrillString-v0 and DrillStringWells-v0 are 'fe', DrillStringLumped-v0 "
+                f"'lumped') but the configuration config = {_short(self.config)} states model: {stated!r}; use the env of that "
+                f"model (model={stated!r}) or drop the key from the configuration")
+        self._check_nothing_to_act_on()
         return self
+
+    def _check_nothing_to_act_on(self) -> None:
+        """Refuse an option that the other options leave with nothing to act on (it would be silently ignored)."""
+        if not self.downhole:
+            for name in ("telemetry_delay", "telemetry_period"):
+                if getattr(self, name) != 0.0:
+                    raise ValueError(f"{name} = {getattr(self, name)!r} s acts on the downhole entries, and downhole=False "
+                                     f"leaves none in the observation (valid with downhole=False: {name} = 0)")
+            if self.telemetry_delay_range is not None:
+                raise ValueError(f"telemetry_delay_range = {self.telemetry_delay_range!r} acts on the downhole entries, and "
+                                 f"downhole=False leaves none in the observation (valid with downhole=False: None)")
+        if self.rig == "imposed":
+            for name in ("stiff_kp", "stiff_ki"):
+                if getattr(self, name) is not None:
+                    raise ValueError(f"{name} = {getattr(self, name)!r} tunes the top drive's PI loop, and rig = 'imposed' has "
+                                     f"none (valid with rig='imposed': {name} = None)")
+        for name, drive in DRIVE_OPTIONS.items():
+            if getattr(self, name) is not None and self.drive != drive:
+                raise ValueError(f"{name} = {getattr(self, name)!r} tunes drive = {drive!r}, and drive = {self.drive!r} "
+                                 f"does not use it (valid with drive={self.drive!r}: {name} = None)")
 
     @classmethod
     def field_limit(cls, name: str) -> float:
@@ -192,6 +224,29 @@ class EnvConfig(BaseModel):
         if getattr(self, name) != 0.0:
             raise ValueError(f"{name}_range = {r!r} and {name} = {getattr(self, name)!r} cannot both be given: the range "
                              f"draws {name} anew at every reset, {name} fixes it (keep {name} = 0 with a range)")
+
+
+#: the options (None by default) that tune one drive mode only
+DRIVE_OPTIONS = {"soft_speed_kp": "soft_speed", "soft_speed_frequency_hz": "soft_speed", "soft_torque_gain": "soft_torque",
+                 "z_torque_gain": "z_torque"}
+
+
+def _short(config: Any) -> str:
+    return repr(config) if isinstance(config, str) else "(a DrillConfig)"
+
+
+def stated_model(config: Any) -> str | None:
+    """The model a configuration states: the ``model`` key of a YAML file (None if it has none), or a
+    :class:`DrillConfig`'s model when it is not the default ``fe`` (a configuration built without a
+    ``model`` is ``fe``, and the env's model then applies)."""
+    if config is None:
+        return None
+    if isinstance(config, DrillConfig):
+        return config.model if config.model != "fe" else None
+    from ..config import read_yaml
+
+    data = read_yaml(config)
+    return data.get("model") if isinstance(data, dict) and isinstance(data.get("model"), str) else None
 
 
 def default_env_config() -> EnvConfig:

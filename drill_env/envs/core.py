@@ -13,7 +13,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import integrator as ig
-from ..config import ConfigError, DrillConfig, default_config, load_config
+from ..config import ConfigError, DrillConfig, default_config, load_config, read_yaml
 from ..fem import natural_frequencies
 from ..system import DrillSystem
 from ..units import RPM
@@ -52,9 +52,12 @@ class Physics:
     def __init__(self, ecfg: EnvConfig, scenario_ranges: bool = True) -> None:
         self.ecfg = ecfg
         base = ecfg.config
+        auto = False  # a YAML file's numerics.dt: auto (resolved for the file's model)
         if base is None:
             base = default_config()
         elif not isinstance(base, DrillConfig):
+            raw = read_yaml(base)
+            auto = isinstance(raw, dict) and str((raw.get("numerics") or {}).get("dt", "")).strip().lower() == "auto"
             base = load_config(base)
         top: dict[str, Any] = {"mode": ecfg.rig, "inertia": ecfg.top_drive_inertia, "torque_limit": ecfg.torque_limit,
                                "kp": ecfg.stiff_kp, "ki": ecfg.stiff_ki}
@@ -62,6 +65,8 @@ class Physics:
                                 "numerics.on_bounce": "stop" if ecfg.terminate_on_bounce else "continue"}
         if ecfg.dt is not None:
             over["numerics.dt"] = ecfg.dt
+        elif auto and base.model != ecfg.model:
+            over["numerics.dt"] = "auto"  # resolved again, for the model simulated
         try:
             cfg = base.replace(**over)
         except ConfigError as exc:
@@ -211,16 +216,16 @@ class Physics:
         out: dict[str, Any] = {}
         for k, v in options.items():
             if k not in RESET_OPTION_KEYS:
-                raise ValueError(f"unknown reset option {k!r} (valid: {', '.join(RESET_OPTION_KEYS)})")
+                raise ConfigError(f"unknown reset option {k!r} (valid: {', '.join(RESET_OPTION_KEYS)})")
             if k == "warmup":
                 out[k] = strict_bool(v, "reset option warmup")
                 continue
             if isinstance(v, (bool, np.bool_)):
-                raise ValueError(f"reset option {k} = {v!r} must be a number, not a boolean")
+                raise ConfigError(f"reset option {k} = {v!r} must be a number, not a boolean")
             try:
                 x = float(v)
             except (TypeError, ValueError):
-                raise ValueError(f"reset option {k} = {v!r} must be a number") from None
+                raise ConfigError(f"reset option {k} = {v!r} must be a number") from None
             if k in REALISM_KEYS:
                 self._check_realism_option(k, x)
                 out[k] = x
@@ -230,7 +235,7 @@ class Physics:
                 try:
                     self.check_rock(x)
                 except ConfigError as exc:
-                    raise ValueError(f"reset option epsilon_mpa = {x!r} MPa is a rock too stiff for dt: {exc}") from None
+                    raise ConfigError(f"reset option epsilon_mpa = {x!r} MPa is a rock too stiff for dt: {exc}") from None
             out[k] = x
         return out
 
@@ -511,4 +516,4 @@ def strict_bool(value: Any, name: str) -> bool:
     such as ``"false"`` would be true by truthiness, so it is refused rather than guessed."""
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
-    raise ValueError(f"{name} = {value!r} must be a boolean (True or False), got {type(value).__name__}")
+    raise ConfigError(f"{name} = {value!r} must be a boolean (True or False), got {type(value).__name__}")

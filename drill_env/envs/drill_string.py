@@ -21,6 +21,21 @@ if TYPE_CHECKING:
 __all__ = ["DrillStringEnv", "bad_action_message"]
 
 
+_REAL_FAST = (float, np.float32, np.float64)
+
+
+def real_entry(x: Any) -> Any:
+    """``x`` if it is a real number (a complex, boolean or text entry raises ``TypeError``: NumPy would
+    drop an imaginary part, read a boolean as 0/1 and parse a string)."""
+    if type(x) in _REAL_FAST:
+        return x
+    if isinstance(x, (bool, np.bool_, str, bytes)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        if isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "fiu":
+            return x
+        raise TypeError("not a real number")
+    return x
+
+
 def bad_action_message(action: Any, shape: tuple, name: str = "action") -> str:
     """Why ``action`` is not an action of ``shape``: the wrong shape, or entries that are not numbers."""
     try:
@@ -32,7 +47,7 @@ def bad_action_message(action: Any, shape: tuple, name: str = "action") -> str:
             shown = np.asarray(action).tolist()
         except (TypeError, ValueError):
             shown = action
-        return f"the entries of the {name} must be numbers (shape {shape}), got {shown!r}"
+        return f"the entries of the {name} must be real numbers (shape {shape}; not complex, boolean or text), got {shown!r}"
     return f"{name} must have shape {shape}, got {'a ragged sequence' if got is None else f'shape {got}'}: {action!r}"
 
 
@@ -322,8 +337,8 @@ class DrillStringEnv(gym.Env):
             raise ResetNeeded("step() was called before reset(): call env.reset(seed=...) to start an episode")
         a = self._act
         try:
-            a[0] = action[0]
-            a[1] = action[1]
+            a[0] = real_entry(action[0])
+            a[1] = real_entry(action[1])
             if len(action) != 2:
                 raise IndexError
         except (IndexError, TypeError, ValueError):

@@ -12,13 +12,14 @@ from typing import Any
 import numpy as np
 
 from .. import wells as W
-from ..config import ConfigError, DrillConfig, load_config
+from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
 from . import spec
 from .config import EnvConfig
 from .core import Physics
 from .drill_string import DrillStringEnv
 
-__all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool", "save_pool", "load_pool"]
+__all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool", "save_pool", "load_pool",
+           "check_wells_options", "check_wells_env_kwargs"]
 
 #: operating-point searches on a pinned well before it falls back to the configuration's ``operation``
 OPERATING_POINT_SEARCHES = 8
@@ -125,6 +126,92 @@ def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
     return int(value)
 
 
+def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[W.Well], what: str) -> None:
+    """Every well of a pool fits the env's options: its step divides ``control_dt`` (or the ``dt``
+    option is stable on it) and its nominal rig speed lies inside ``rpm_limits``."""
+    cdt = ecfg.control_dt
+    for i, w in enumerate(wells):
+        dt = ecfg.dt if ecfg.dt is not None else float(w.config.numerics.dt)
+        k = round(cdt / dt)
+        if k < 1 or abs(k * dt - cdt) > 1e-9 * cdt:
+            raise ConfigError(f"control_dt = {cdt!r} s is not a whole multiple of the step dt = {dt:g} s of well {i} of "
+                              f"{what} (valid: k × {dt:g} s, k >= 1)")
+        if ecfg.dt is not None:
+            try:
+                w.config.replace(numerics={"dt": ecfg.dt})
+            except ConfigError as exc:
+                raise ConfigError(f"dt = {ecfg.dt!r} s is not stable on well {i} of {what}: {exc}") from None
+        lo, hi = ecfg.rpm_limits
+        if not lo <= w.rpm <= hi:
+            raise ConfigError(f"well {i} of {what} has a nominal rig speed of {w.rpm:.4g} rev/min, outside "
+                              f"rpm_limits = {ecfg.rpm_limits!r} (valid: rpm_limits that hold every well's rpm)")
+
+
+def check_wells_options(ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
+                        well_pool: Any = None, well_pool_seed: int = 0, start_phases: int = 8) -> dict[str, Any]:
+    """The options of :class:`WellSource` (:data:`WELLS_OPTIONS`) checked against each other and
+    against the env's options, before anything is drawn (a pool by number is not drawn here; a pool
+    file is read): :class:`ConfigError` naming the option, its value and the valid values. Checks that
+    the generator's wells fit the env: their step ``dt: auto`` (``0.01 s / k``) divides ``control_dt``
+    (or ``dt`` is given), their rig speeds (``well_ranges`` ``rpm``) lie inside ``rpm_limits``."""
+    physics_cache = _check_int("physics_cache", physics_cache, 1)
+    if well_ranges is not None and not isinstance(well_ranges, Mapping):
+        raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
+    given = {k: tuple(v) if isinstance(v, list) else v for k, v in dict(well_ranges or {}).items()}
+    ranges = W.check_ranges(given)
+    out: dict[str, Any] = {"well_ranges": given, "ranges": ranges, "physics_cache": physics_cache,
+                           "well_pool_seed": _check_int("well_pool_seed", well_pool_seed, 0),
+                           "start_phases": _check_int("start_phases", start_phases, 1, 64), "pool": None, "pool_size": None}
+    c = ecfg.config
+    out["pinned"] = None if c is None else as_well_config(c, "config")
+    if well_pool is not None:
+        if out["pinned"] is not None:
+            raise ConfigError("config= and well_pool cannot both be given: config pins one well, well_pool draws several")
+        number = isinstance(well_pool, (int, np.integer)) and not isinstance(well_pool, bool)
+        if number and 1 <= well_pool <= MAX_POOL:
+            out["pool_size"] = int(well_pool)
+        elif isinstance(well_pool, (str, Path)):
+            out["pool"] = load_pool(well_pool)
+            _check_pool_wells(ecfg, out["pool"], f"well_pool = {str(well_pool)!r}")
+        elif not number and isinstance(well_pool, Sequence) and well_pool and all(isinstance(w, W.Well) for w in well_pool):
+            out["pool"] = list(well_pool)
+            _check_pool_wells(ecfg, out["pool"], "well_pool")
+        else:
+            raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
+                              f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
+                              f"a non-empty list of drill_env.wells.Well, or None")
+    searched = out["pool"] is None  # the generator draws the wells (or, with config=, their operating points)
+    if searched:
+        lo, hi = ranges["rpm"]
+        if not (ecfg.rpm_limits[0] <= lo and hi <= ecfg.rpm_limits[1]):
+            raise ConfigError(f"well_ranges rpm = {ranges['rpm']!r} rev/min must lie inside rpm_limits = {ecfg.rpm_limits!r} "
+                              f"(the generator's operating points are the episodes' nominal rig speeds)")
+    if out["pinned"] is None and out["pool"] is None and ecfg.dt is None:
+        # drawn wells (by number too) step at dt: auto = AUTO_DT_INTERVAL / k, k set by each well's mesh
+        cdt, iv = ecfg.control_dt, AUTO_DT_INTERVAL
+        m = round(cdt / iv)
+        if m < 1 or abs(m * iv - cdt) > 1e-9 * cdt:
+            raise ConfigError(f"control_dt = {cdt!r} s: the generator's wells step at dt: auto, {iv:g} s / k with k set by each "
+                              f"well's mesh, so control_dt must be a whole multiple of {iv:g} s (valid: k × {iv:g} s, k >= 1)")
+    if out["pinned"] is None and out["pool"] is None and out["pool_size"] is None and ecfg.dt is not None:
+        raise ConfigError(f"dt = {ecfg.dt!r} s with wells drawn by the generator: each well takes its own stable step "
+                          f"(dt: auto), and a fixed dt could be unstable on a well drawn later (valid: dt = None, or with "
+                          f"config= or a pool file, on whose wells it is checked)")
+    return out
+
+
+def check_wells_env_kwargs(kwargs: Mapping[str, Any]) -> None:
+    """The keywords of ``gym.make("DrillStringWells-v0", **kwargs)`` checked without building the env or
+    drawing a pool (:func:`check_wells_options` over the env's options): :class:`ConfigError`, else."""
+    from .config import make_env_config
+
+    kw = dict(kwargs)
+    for k in ("max_episode_steps", "render_mode"):
+        kw.pop(k, None)
+    source = {k: kw.pop(k) for k in WELLS_OPTIONS if k in kw}
+    check_wells_options(make_env_config(**{"model": "fe", **kw}), **source)
+
+
 class WellSource:
     """Where an env's episodes get their well: the generator (a new well per reset), a pinned
     configuration (``config=``; the generator picks its operating points) or a pool of wells drawn
@@ -137,34 +224,22 @@ class WellSource:
                  well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8,
                  keep_at_least: int = 0) -> None:
         """``keep_at_least``: the physics cache holds at least this many wells (a batch: every sub-env's
-        current well and its warm-ups), as well as ``physics_cache`` and the whole pool."""
-        physics_cache = _check_int("physics_cache", physics_cache, 1)
-        if well_ranges is not None and not isinstance(well_ranges, Mapping):
-            raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
+        current well and its warm-ups), as well as ``physics_cache`` and the whole pool. Every option is
+        checked (:func:`check_wells_options`) before a pool is drawn."""
+        v = check_wells_options(ecfg, well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
+                                well_pool_seed=well_pool_seed, start_phases=start_phases)
         self.ecfg = ecfg
-        self.well_ranges = dict(well_ranges or {})
-        self.ranges = W._check_ranges({k: tuple(v) if isinstance(v, list) else v for k, v in self.well_ranges.items()})
-        self.well_pool_seed = _check_int("well_pool_seed", well_pool_seed, 0)
-        self.start_phases = _check_int("start_phases", start_phases, 1, 64)
-        c = ecfg.config
-        self.pinned: DrillConfig | None = None if c is None else as_well_config(c, "config")
-        self.pool: list[W.Well] | None = None
-        if well_pool is not None:
-            if self.pinned is not None:
-                raise ConfigError("config= and well_pool cannot both be given: config pins one well, well_pool draws several")
-            number = isinstance(well_pool, (int, np.integer)) and not isinstance(well_pool, bool)
-            if number and 1 <= well_pool <= MAX_POOL:
-                n = int(well_pool)
-                self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
-            elif isinstance(well_pool, (str, Path)):
-                self.pool = load_pool(well_pool)
-            elif not number and isinstance(well_pool, Sequence) and well_pool and all(isinstance(w, W.Well) for w in well_pool):
-                self.pool = list(well_pool)
-            else:
-                raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
-                                  f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
-                                  f"a non-empty list of drill_env.wells.Well, or None")
-        size = max(physics_cache, keep_at_least, len(self.pool) if self.pool else 0)
+        self.well_ranges = v["well_ranges"]
+        self.ranges = v["ranges"]
+        self.well_pool_seed = v["well_pool_seed"]
+        self.start_phases = v["start_phases"]
+        self.pinned: DrillConfig | None = v["pinned"]
+        self.pool: list[W.Well] | None = v["pool"]
+        if v["pool_size"] is not None:
+            n = v["pool_size"]
+            self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
+            _check_pool_wells(ecfg, self.pool, f"well_pool = {n}")
+        size = max(v["physics_cache"], keep_at_least, len(self.pool) if self.pool else 0)
         self.physics_cache = size
         self._cache: OrderedDict[str, Physics] = OrderedDict()
 
