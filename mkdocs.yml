@@ -35,6 +35,7 @@ theme:
     - navigation.footer
     - content.code.copy
     - toc.follow
+    - toc.integrate  # the table of contents in the left sidebar: the wide tables get the width
     - search.highlight
   palette:
     - scheme: default
@@ -49,6 +50,8 @@ plugins:
         python:
           paths: ["."]
           options:
+            extensions:
+              - docs/_hooks/griffe_docstrings.py:DocstringText
             docstring_style: google
             show_source: false
             show_root_heading: true
@@ -73,6 +76,11 @@ markdown_extensions:
   - pymdownx.highlight:
       anchor_linenums: false
   - pymdownx.inlinehilite
+  # lists as GitHub reads them (the pages are read on GitHub too): content and nested lists indented
+  # by two spaces, a code block in a list item by six
+  - mdx_truly_sane_lists:
+      nested_indent: 2
+      truly_sane: true
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true
@@ -96,7 +104,7 @@ nav:
       - Overview: many-wells.md
       - Wells in detail: WELLS.md
       - Benchmark suite: benchmark.md
-      - Agents across wells: agents.md
+      - Agents on many wells: agents.md
   - Sweeps and stability maps: sweeps.md
   - Performance: performance.md
   - Architecture: ARCHITECTURE.md

@@ -29,6 +29,7 @@ MODEL_FILES = ("*.png", "MODEL_CARD.md")
 
 _ROLE_MD = re.compile(r":(?:func|class|mod|data|meth|attr|exc|obj|py:\w+):`~?")
 _ROLE_HTML = re.compile(r":(?:func|class|mod|data|meth|attr|exc|obj):(<code>)~?")
+_LONG_CODE = re.compile(r"(<code>)([A-Za-z0-9_.:/*\[\]-]{30,})(</code>)")
 _LINK = re.compile(r"(\]\()((?:\.\./)+[^)\s#]+)")
 
 
@@ -53,7 +54,7 @@ def on_files(files: Files, config) -> Files:
 
 # --------------------------------------------------------------------------------------- markdown
 def on_page_markdown(markdown: str, page, config, files: Files) -> str:
-    markdown = _rewrite_repo_links(markdown, page.file.src_uri, files)
+    markdown = _blank_line_before_lists(_rewrite_repo_links(markdown, page.file.src_uri, files))
     if "<!-- drill-env:" in markdown:
         for key, make in MARKERS.items():
             marker = f"<!-- drill-env:{key} -->"
@@ -63,7 +64,29 @@ def on_page_markdown(markdown: str, page, config, files: Files) -> str:
 
 
 def on_page_content(html: str, page, config, files: Files) -> str:
-    return _ROLE_HTML.sub(r"\1", html)
+    html = _ROLE_HTML.sub(r"\1", html)
+    # a long name (a test's node id in a table) may break after an underscore, a dot or "::", and
+    # nowhere else (the stylesheet keeps names in tables whole)
+    return _LONG_CODE.sub(lambda m: m.group(1) + re.sub(r"(_|\.|::|/)", r"\1<wbr>", m.group(2)) + m.group(3), html)
+
+
+_LIST_START = re.compile(r"(?:[-*+]|\d+\.) ")
+
+
+def _blank_line_before_lists(markdown: str) -> str:
+    """GitHub starts a list right after a paragraph's last line, Python-Markdown only after a blank
+    line: give it one (outside code fences)."""
+    out: list[str] = []
+    fence = False
+    for line in markdown.split("\n"):
+        if line.lstrip().startswith(("```", "~~~")):
+            fence = not fence
+        elif not fence and _LIST_START.match(line) and out:
+            prev = out[-1]
+            if prev.strip() and not prev.startswith((" ", "\t", "|", "#", ">")) and not _LIST_START.match(prev):
+                out.append("")
+        out.append(line)
+    return "\n".join(out)
 
 
 def _rewrite_repo_links(markdown: str, src_uri: str, files: Files) -> str:
@@ -125,9 +148,11 @@ def env_wells() -> str:
 
 
 def _type_name(annotation) -> str:
+    """``tuple[float, float] | None`` -> "`tuple[float, float]` or `None`" (a ``|`` would split the table cell)."""
     text = getattr(annotation, "__name__", None) if isinstance(annotation, type) else None
     text = text or repr(annotation).replace("typing.", "")
-    return re.sub(r"\b(?:[a-z_]+\.)+([A-Z]\w*)", r"\1", text).replace("|", "\\|")
+    text = re.sub(r"\b(?:[a-z_]+\.)+([A-Z]\w*)", r"\1", text)
+    return " or ".join(f"`{part.strip()}`" for part in text.split("|"))
 
 
 def _constraints(field) -> str:
@@ -146,7 +171,7 @@ def env_options() -> str:
     rows = ["| option | type | default | bounds | what |", "|---|---|---|---|---|"]
     for name, field in EnvConfig.model_fields.items():
         what = (field.description or "").replace("|", "\\|")
-        rows.append(f"| `{name}` | `{_type_name(field.annotation)}` | `{field.default!r}` | {_constraints(field)} | {what} |")
+        rows.append(f"| `{name}` | {_type_name(field.annotation)} | `{field.default!r}` | {_constraints(field)} | {what} |")
     return "\n".join(rows)
 
 
