@@ -5,16 +5,52 @@ refuses a bad output path *before* it simulates or trains, not after.
 
 Each check returns ``None`` when the output is fine, else a one-line message naming the option,
 the path and what is valid (the caller passes it to ``parser.error`` or its own error type).
+
+:func:`user_errors` is the one error handler of every command line: the package's error type
+(:class:`drill_env.config.ConfigError`, whose subclasses include the sweeps' ``SweepError``) becomes
+one line on stderr, ``PROG: error: MESSAGE``, and exit status 2; any other exception keeps its
+traceback, because it is a bug.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import os
+import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
-__all__ = ["HelpFormatter", "output_file_problem", "output_dir_problem", "figure_problem", "figure_formats"]
+__all__ = ["HelpFormatter", "output_file_problem", "output_dir_problem", "figure_problem", "figure_formats", "user_errors",
+           "print_error"]
+
+
+def print_error(prog: str, exc: BaseException | str) -> int:
+    """``PROG: error: MESSAGE`` on one line of stderr (whitespace, newlines included, collapsed); returns 2."""
+    msg = " ".join(str(exc).split()) or type(exc).__name__
+    print(f"{prog}: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def user_errors(prog: str, *extra: type[BaseException]) -> Callable[[Callable[..., int]], Callable[..., int]]:
+    """Decorator of a command line's ``main``: a :class:`~drill_env.config.ConfigError` (or one of
+    ``extra``, a command's own user-error types) raised anywhere in it is printed by :func:`print_error`
+    and returns 2. Everything else propagates: a traceback means a bug."""
+    from .config import ConfigError
+
+    caught = (ConfigError, *extra)
+
+    def deco(fn: Callable[..., int]) -> Callable[..., int]:
+        @functools.wraps(fn)
+        def wrapper(*args: Any, **kwargs: Any) -> int:
+            try:
+                return fn(*args, **kwargs)
+            except caught as exc:
+                return print_error(prog, exc)
+        return wrapper
+    return deco
 
 
 class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):

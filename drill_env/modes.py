@@ -16,7 +16,7 @@ import sys
 import numpy as np
 from scipy.optimize import brentq
 
-from ._cli import HelpFormatter
+from ._cli import HelpFormatter, user_errors
 from .config import ConfigError, DrillConfig, load_config
 from .fem import natural_frequencies
 
@@ -104,6 +104,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@user_errors("python -m drill_env.modes")
 def main(argv: list[str] | None = None) -> int:
     p = _parser()
     args = p.parse_args(argv)

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import integrator as ig
-from ._cli import HelpFormatter, figure_problem, output_file_problem
+from ._cli import HelpFormatter, figure_problem, output_file_problem, user_errors
 from .config import ConfigError, DrillConfig, load_config
 from .metrics import WINDOW_S, series_metrics
 from .system import DrillSystem
@@ -393,6 +393,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@user_errors("python -m drill_env.simulate")
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)

@@ -5,6 +5,9 @@ by path), ``cfg`` (the cell's validated :class:`DrillConfig`), ``target`` (the r
 :mod:`drill_env.sweep.registry`), ``duration``, ``perturbation``, ``sample_dt``, ``options``.
 A *record* is what the JSON result holds for the cell: the keys of :data:`CELL_KEYS` plus
 ``index``, ``wob_kn``, ``rpm``, ``params``, ``status``, ``end_s``, ``t_from_s`` and ``error``.
+A metric the measured span cannot hold is None (JSON null), not a number: the stick-slip index from
+less than half a 20 s window, the dominant frequency from fewer than two of its periods (as
+``python -m drill_env.simulate`` says "not measured").
 """
 
 from __future__ import annotations
@@ -98,14 +101,18 @@ def run_cell(task: Mapping[str, Any]) -> dict:
     except Exception as exc:  # recorded, not fatal: one bad cell must not end a long sweep
         return error_record(task, exc)
     rec: dict[str, Any] = {"index": task["index"], "wob_kn": cfg.operation.wob_kn, "rpm": cfg.operation.rpm, "params": dict(task["params"])}
+    from ..metrics import WINDOW_S
+
+    span = float(res.end_time) - t_from
+    f_dom = _finite(m.get("dominant_frequency_hz"))
     rec.update(
         status=str(res.status),
-        stick_slip_index=_finite(m.get("stick_slip_index")),
+        stick_slip_index=_finite(m.get("stick_slip_index")) if span >= 0.5 * WINDOW_S else None,
         stuck_fraction=_finite(m.get("stuck_fraction")),
         rop_m_per_h=_finite(m.get("rop_m_per_h")),
         onset_s=_finite(m.get("onset_s")),
         mse_mpa=_finite(m.get("mse_mpa")),
-        dominant_frequency_hz=_finite(m.get("dominant_frequency_hz")),
+        dominant_frequency_hz=f_dom if f_dom is not None and f_dom > 0 and span * f_dom >= 2.0 else None,
         bit_rpm_min=_finite(_rpm(m.get("omega_min"))),
         bit_rpm_max=_finite(_rpm(m.get("omega_max"))),
         bit_rpm_mean=_finite(_rpm(m.get("omega_mean"))),

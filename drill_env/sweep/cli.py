@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .._cli import HelpFormatter, figure_problem, output_file_problem
+from .._cli import HelpFormatter, figure_problem, output_file_problem, user_errors
 from ..config import ConfigError, load_config
 from .cells import METRICS, stick_slip_indicator
 from .core import DEFAULT_DURATION, sweep
@@ -94,6 +94,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@user_errors("python -m drill_env.sweep")
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, 2 for a bad grid or resume, 130 when interrupted)."""
     parser = _parser()

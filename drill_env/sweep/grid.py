@@ -19,7 +19,7 @@ AXIS_ALIASES = {"wob": "operation.wob_kn", "rpm": "operation.rpm"}
 AXIS_ALIASES_INV = {v: k for k, v in AXIS_ALIASES.items()}
 
 
-class SweepError(ValueError):
+class SweepError(ConfigError):
     """A sweep cannot be set up or resumed (the message says what and how to fix it)."""
 
 
@@ -164,11 +164,20 @@ def _get_path(data: dict, dotted: str) -> Any:
     return node
 
 
+#: numeric fields that also take a word (``numerics.dt: auto``, resolved per cell for its own mesh)
+WORD_VALUES = {"numerics.dt": ("auto",)}
+
+
 def make_axis(path: str, spec: str | float | Sequence, base: DrillConfig) -> Axis:
-    """A validated axis for the configuration field ``path`` (alias ``wob``/``rpm`` allowed)."""
+    """A validated axis for the configuration field ``path`` (alias ``wob``/``rpm`` allowed; a section's
+    ``element_length``, which a configuration holds resolved as ``elements``, re-meshes the section per cell)."""
     path = AXIS_ALIASES.get(path, path)
     data = base.to_dict()
-    current = _get_path(data, path)  # raises ConfigError for an unknown path
+    head, _, last = path.rpartition(".")
+    if last == "element_length" and isinstance(_get_path(data, head) if head else None, dict) and "r_outer" in _get_path(data, head):
+        current = None  # a target element length [m] (a float field absent from the dump)
+    else:
+        current = _get_path(data, path)  # raises ConfigError for an unknown path
     if isinstance(current, (dict, list)):
         leaves = _leaf_paths(current, path + ".")
         example = next((q for q in leaves if isinstance(_get_path(data, q), (int, float))), leaves[0])
@@ -193,9 +202,12 @@ def make_axis(path: str, spec: str | float | Sequence, base: DrillConfig) -> Axi
             conv.append(int(v))
         vals = conv
     elif isinstance(current, float) or current is None:
-        bad = [v for v in vals if isinstance(v, str)]
+        words = WORD_VALUES.get(path, ())
+        vals = [v.lower() if isinstance(v, str) and v.lower() in words else v for v in vals]
+        bad = [v for v in vals if isinstance(v, str) and v not in words]
         if bad:
-            raise SweepError(f"{name} = {spec!r}: {path} is a numeric field; {bad[0]!r} is not a number")
+            also = f" or {' / '.join(map(repr, words))}" if words else ""
+            raise SweepError(f"{name} = {spec!r}: {path} is a numeric field; {bad[0]!r} is not a number{also}")
     elif isinstance(current, str):
         if any(not isinstance(v, str) for v in vals) and ":" in str(spec):
             raise SweepError(f"{name} = {spec!r}: {path} is a text field; give a comma-separated list of values")
