@@ -7,9 +7,10 @@ import os
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
 from .. import wells as W
 from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
@@ -106,17 +107,48 @@ def load_pool(path: str | Path) -> list[W.Well]:
     """The wells of a pool written by :func:`save_pool` (``ConfigError`` naming the file if it is not one)."""
     from ..config import make_config
 
+    from pydantic import ValidationError
+
+    from ..config import _format_error
+
     try:
         doc = json.loads(Path(path).read_text())
-        if not isinstance(doc, dict) or doc.get("format") != "drill-env well pool":
-            raise ValueError("not a drill-env well pool")
-        wells = [W.Well(make_config(w["config"]), float(w["rpm"]), float(w["wob_kn"]), float(w["perturbation"]), str(w["regime"]),
-                        dict(w.get("description") or {})) for w in doc["wells"]]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise ConfigError(f"well_pool = {str(path)!r}: cannot read a well pool from it ({exc})") from None
-    if not wells:
-        raise ConfigError(f"well_pool = {str(path)!r}: the pool holds no well")
+    if not isinstance(doc, dict) or doc.get("format") != "drill-env well pool":
+        raise ConfigError(f"well_pool = {str(path)!r}: cannot read a well pool from it (not a drill-env well pool)")
+    try:
+        pool = _PoolFile.model_validate(doc)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, _PoolFile, f"well_pool = {str(path)!r}: not a valid well pool")) from None
+    wells = []
+    for i, w in enumerate(pool.wells):
+        try:
+            cfg = make_config(w.config)
+        except ConfigError as exc:
+            raise ConfigError(f"well_pool = {str(path)!r}: wells.{i}.config: {exc}") from None
+        wells.append(W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, dict(w.description)))
     return wells
+
+
+class _PoolWell(BaseModel):
+    """One well of a pool file (:func:`save_pool`): its configuration (validated by :func:`make_config`),
+    operating point (finite, positive speed and weight), perturbation and a regime of the generator."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+    config: dict[str, Any]
+    rpm: float = Field(gt=0, le=1000, strict=True)
+    wob_kn: float = Field(gt=0, le=1e4, strict=True)
+    perturbation: float = Field(ge=0, strict=True)
+    regime: Literal["first_mode", "higher_mode", "bouncing", "unknown"]
+    description: dict[str, Any] | None = None
+
+
+class _PoolFile(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    format: Literal["drill-env well pool"]
+    version: Literal[1]
+    wells: list[_PoolWell] = Field(min_length=1, max_length=MAX_POOL)
 
 
 def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
