@@ -52,6 +52,8 @@ plugins:
           options:
             extensions:
               - docs/_hooks/griffe_docstrings.py:DocstringText
+              - griffe_pydantic:
+                  schema: false
             docstring_style: google
             show_source: false
             show_root_heading: true

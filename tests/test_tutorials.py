@@ -1,6 +1,9 @@
 """The three tutorials of the documentation site (docs/tutorials/*.py) run, on small budgets, and the
-pages show the scripts that run here (they include them, nothing is copied)."""
+pages show the scripts that run here (they include them, nothing is copied); the Python blocks of
+the getting-started page run as they are."""
 
+import os
+import re
 import runpy
 from pathlib import Path
 
@@ -45,3 +48,15 @@ def test_train_ppo_tutorial_trains_saves_and_evaluates(tmp_path, capsys):
     assert (tmp_path / "model.zip").is_file() and (tmp_path / "vecnormalize.pkl").is_file()
     assert "trained 2048 env steps" in out
     assert "| ppo:" in out and "| z_torque |" in out
+
+
+def test_getting_started_python_blocks_run(tmp_path, monkeypatch, capsys):
+    blocks = re.findall(r"```python\n(.+?)\n```", (ROOT / "docs" / "getting-started.md").read_text(), re.S)
+    assert len(blocks) == 2
+    os.symlink(ROOT / "configs", tmp_path / "configs")  # the page's paths are relative to the repository root
+    monkeypatch.chdir(tmp_path)
+    for code in blocks:
+        exec(compile(code, "getting-started.md", "exec"), {})
+    out = capsys.readouterr().out
+    assert "stick_slip_index" in out and "return" in out
+    assert (tmp_path / "run.png").stat().st_size > 0
