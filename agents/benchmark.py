@@ -58,6 +58,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from drill_env._cli import user_errors
 
 from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, controller_entry, env_options, evaluate, jsonable, model_entry,
                        resolve_controllers)
@@ -678,6 +681,55 @@ def pool_policies(groups: Mapping[str, Mapping[str, Any]], name: str, members: S
     return out
 
 
+class _SuiteDoc(BaseModel):
+    """The ``suite`` of a ``--json`` output (only what the combination reads is checked; the rest is kept)."""
+
+    model_config = ConfigDict(extra="allow")
+    episodes: int = Field(ge=1, le=SEED_BLOCK, strict=True)
+    seed_offset: int = Field(ge=0, lt=SEED_BLOCK, strict=True)
+
+
+class _BenchmarkDoc(BaseModel):
+    """A ``--json`` output of this command: at least one group, each of at least one policy, each with a
+    finite ``return`` (or a drill-env 0.3.0 ``return_scaled``), and the suite's episodes and seed offset."""
+
+    model_config = ConfigDict(extra="allow")
+    groups: dict[str, dict[str, dict[str, Any]]] = Field(min_length=1)
+    suite: _SuiteDoc
+
+    @field_validator("groups")
+    @classmethod
+    def _policies(cls, groups: dict[str, dict[str, dict[str, Any]]]) -> dict[str, dict[str, dict[str, Any]]]:
+        for g, pols in groups.items():
+            if not pols:
+                raise ValueError(f"group {g!r} holds no policy (valid: at least one)")
+            for name, pol in pols.items():
+                x = pol["return_scaled"] if "return_scaled" in pol else pol.get(RANK_METRIC)  # (0.3.0's name)
+                if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                    raise ValueError(f"policy {name!r} of group {g!r}: {RANK_METRIC} = {x!r} is not a finite number "
+                                     f"(a policy without a measured return cannot be ranked)")
+        return groups
+
+
+def read_benchmark_json(path: str) -> dict[str, Any]:
+    """A ``--json`` output, validated (:class:`_BenchmarkDoc`): ``ConfigError`` naming the file and the field, else."""
+    from drill_env.config import ConfigError, _format_error
+
+    try:
+        doc = json.loads(Path(path).read_text())
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"--from-json {path}: cannot be read ({exc})") from None
+    except ValueError as exc:
+        raise ConfigError(f"--from-json {path}: not JSON ({exc})") from None
+    if not isinstance(doc, dict):
+        raise ConfigError(f"--from-json {path}: not an agents.benchmark --json output (a JSON object with groups and suite)")
+    try:
+        _BenchmarkDoc.model_validate(doc)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, _BenchmarkDoc, f"--from-json {path}: not an agents.benchmark --json output")) from None
+    return doc
+
+
 def _per_episode(pol: Mapping[str, Any]) -> Any:
     """What identifies a policy's results in a group: its per-episode values (its summary when it has none)."""
     return pol.get("per_episode") or {k: v for k, v in pol.items() if k != "env_kwargs"}
@@ -690,11 +742,8 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
     settings: dict[str, Any] = {}
     suite: dict[str, Any] | None = None
     for path in paths:
-        try:
-            doc = json.loads(Path(path).read_text())
-            g, st = doc["groups"], doc["suite"]
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            raise ValueError(f"--from-json {path}: not an agents.benchmark --json output ({exc})") from None
+        doc = read_benchmark_json(path)
+        g, st = doc["groups"], doc["suite"]
         if suite is not None and (st["episodes"], st["seed_offset"]) != (suite["episodes"], suite["seed_offset"]):
             raise ValueError(f"--from-json {path}: {st['episodes']} episodes from seed offset {st['seed_offset']}, the others "
                              f"{suite['episodes']} from {suite['seed_offset']}: not the same episodes")
@@ -741,6 +790,50 @@ def _print_goals(p: argparse.ArgumentParser, groups: Mapping[str, Any], policies
     return {"goal": out} if out else {}
 
 
+def planned_policies(controllers: Sequence[str], model_names: Sequence[str], rules: bool = False,
+                     ablate_context: bool = False) -> list[str]:
+    """The names the leaderboard will hold (:func:`run_suite`'s entries, in their order)."""
+    names = list(controllers) + ([EDGE_RULE] if rules and model_names else [])
+    for m in model_names:
+        names.append(m)
+        if rules:
+            names += [m + sfx for sfx in RULE_SUFFIXES]
+    return names + ([m + ABLATED_SUFFIX for m in model_names] if ablate_context else [])
+
+
+def parse_pool(spec: str) -> tuple[str, list[str]]:
+    """``NAME=POLICY,POLICY,...`` of ``--pool`` (the commas inside [...] belong to a name); ``ValueError`` if malformed."""
+    name, sep, members = spec.partition("=")
+    names = [m.strip() for m in re.split(r",(?![^\[]*\])", members) if m.strip()]  # not the commas inside [...]
+    if not sep or not name.strip() or not names:
+        raise ValueError(f"--pool {spec!r}: expected NAME=POLICY,POLICY,...")
+    if len(set(names)) != len(names):
+        raise ValueError(f"--pool {spec!r}: a member is given twice")
+    return name.strip(), names
+
+
+def check_report_options(pools: Sequence[str], goals: Sequence[str], names: Sequence[str], has_controller: bool) -> None:
+    """``--pool`` and ``--goal`` against the policies the leaderboard will hold (``names``), before anything
+    runs: ``ValueError`` naming the option and the valid names."""
+    known = list(names)
+    valid = ", ".join(map(repr, known)) or "(none)"
+    for spec in pools:
+        name, members = parse_pool(spec)
+        if name in known:
+            raise ValueError(f"--pool {name}: a policy of that name is already on the leaderboard")
+        missing = [m for m in members if m not in known]
+        if missing:
+            raise ValueError(f"--pool {name}: {', '.join(map(repr, missing))} will not be on the leaderboard (policies: {valid})")
+        known.append(name)
+    if len(set(goals)) != len(goals):
+        raise ValueError(f"--goal: a policy is given twice ({', '.join(goals)})")
+    for pol in goals:
+        if pol not in known:
+            raise ValueError(f"--goal {pol!r} will not be on the leaderboard (policies: {', '.join(map(repr, known))})")
+    if goals and not has_controller:
+        raise ValueError("--goal compares a policy with the best classical controller: give --controllers too")
+
+
 def _output_problem(a: argparse.Namespace) -> str | None:
     from drill_env._cli import figure_problem, output_file_problem
 
@@ -748,6 +841,7 @@ def _output_problem(a: argparse.Namespace) -> str | None:
             or (figure_problem(a.profile, "--profile") if a.profile else None))
 
 
+@user_errors("python -m agents.benchmark")
 def main(argv: Iterable[str] | None = None) -> int:
 
     from .evaluate import format_table
@@ -755,11 +849,17 @@ def main(argv: Iterable[str] | None = None) -> int:
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
     if a.from_json:
+        ignored = [opt for opt, given in (("--model", a.model), ("--rules", a.rules), ("--ablate-context", a.ablate_context),
+                                          ("--groups", a.groups is not None)) if given]
+        if ignored:
+            p.error(f"{', '.join(ignored)}: --from-json runs nothing (it combines earlier outputs)")
         problem = _output_problem(a)
         if problem:
             p.error(problem)
         try:
             doc = _combine(a.from_json)
+            pols = next(iter(doc["groups"].values()))
+            check_report_options(a.pool, a.goal, list(pols), any(x.get("kind") == "controller" for x in pols.values()))
         except ValueError as exc:
             p.error(str(exc))
         old = any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values())
@@ -773,6 +873,9 @@ def main(argv: Iterable[str] | None = None) -> int:
         if unknown or not names:
             p.error(f"--groups {a.groups!r}: unknown group(s) {', '.join(map(repr, unknown)) or '(none given)'} "
                     f"(groups of --suite {a.suite}: {', '.join(suite)})")
+        twice = sorted({g for g in names if names.count(g) > 1})
+        if twice:
+            p.error(f"--groups {a.groups!r}: {', '.join(twice)} given twice (each group runs once)")
         groups = [suite[g] for g in names]
     else:
         groups = list(suite.values())
@@ -795,7 +898,19 @@ def main(argv: Iterable[str] | None = None) -> int:
             p.error(f"--model {m}: no such file")
     if not controllers and not a.model:
         p.error("nothing to evaluate: give --controllers and/or --model")
+    if len(set(a.model)) != len(a.model):
+        p.error("--model: a model is given twice")
+    for opt, given in (("--rules", a.rules), ("--ablate-context", a.ablate_context)):
+        if given and not a.model:
+            p.error(f"{opt} acts on the trained models: give --model")
     algos = a.algo if len(a.algo) == len(a.model) else [a.algo[0] if a.algo else None] * len(a.model)
+    if a.pool or a.goal:  # the names the leaderboard will hold (a model's name needs it loaded)
+        try:
+            model_names = [model_entry(m, al).name for m, al in zip(a.model, algos)]
+            check_report_options(a.pool, a.goal, planned_policies(controllers, model_names, a.rules, a.ablate_context),
+                                 bool(controllers))
+        except (ValueError, FileNotFoundError, RuntimeError) as exc:
+            p.error(str(exc))
     try:
         evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress,
                         rules=a.rules, ablate_context=a.ablate_context)
@@ -820,13 +935,10 @@ def main(argv: Iterable[str] | None = None) -> int:
 def _report(p: argparse.ArgumentParser, a: argparse.Namespace, groups: Mapping[str, Any], suite: Mapping[str, Any],
             note: str | None = None) -> None:
     """Print the leaderboard, its stability and the goal checks; write the JSON and the figures."""
-    for spec in a.pool:
-        name, _, members = spec.partition("=")
-        names = [m.strip() for m in re.split(r",(?![^\[]*\])", members) if m.strip()]  # not the commas inside [...]
-        if not name.strip() or len(names) < 1:
-            p.error(f"--pool {spec!r}: expected NAME=POLICY,POLICY,...")
+    for spec in a.pool:  # checked before the run (check_report_options)
         try:
-            groups = pool_policies(groups, name.strip(), names)
+            name, names = parse_pool(spec)
+            groups = pool_policies(groups, name, names)
         except ValueError as exc:
             p.error(str(exc))
     board = leaderboard(groups)

@@ -66,6 +66,8 @@ from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from drill_env._cli import user_errors
+
 # the pipeline's steps (agents.evaluation): policies -> rollout -> episode metrics -> statistics -> report
 from .evaluation.metrics import (EXTRA_METRICS, LABELS, METRICS, PER_EPISODE, REFERENCE_DT, ROBUST_METRICS, SCENARIO_KEYS,
                                  episode_metrics, series_metrics)
@@ -298,6 +300,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@user_errors("python -m agents.evaluate")
 def main(argv: Iterable[str] | None = None) -> int:
     from drill_env._cli import figure_problem, output_file_problem
     from drill_env.config import ConfigError
@@ -326,6 +329,15 @@ def main(argv: Iterable[str] | None = None) -> int:
             ecfg = make_env_config(**env_options(env_kwargs))
         except ConfigError as exc:
             raise ValueError(f"--env-kwargs: {exc}") from None
+        from drill_env.registration import WELLS_ENV_ID
+
+        if env_id == WELLS_ENV_ID:  # its own options too (a pool by number is not drawn here)
+            from drill_env.envs.wells_env import check_wells_env_kwargs
+
+            try:
+                check_wells_env_kwargs(env_kwargs)
+            except ConfigError as exc:
+                raise ValueError(f"--env-kwargs: {exc}") from None
         names = resolve_controllers(a.controllers, ecfg)
         if a.controllers.strip() == "all":
             if not ecfg.downhole:
