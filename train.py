@@ -65,6 +65,7 @@ from agents.training import (  # noqa: F401  (the names of the former train.py m
     train,
     validate_section,
 )
+from drill_env.config import ConfigError
 from agents.training.cli import hyperparam, json_mapping, new_run, nonneg_int, numba_threads, positive_float, positive_int, resume_run
 
 
@@ -130,9 +131,9 @@ def main(argv: list[str] | None = None) -> int:
         else:
             cfg, run_dir = new_run(args, ["python", "train.py"] + (sys.argv[1:] if argv is None else list(argv)))
         code = train(cfg, run_dir, resume=bool(args.resume), progress_bar=not args.no_progress_bar, verbose=args.verbose)
-    except UsageError as exc:
+    except (UsageError, ConfigError) as exc:  # a user error (drill_env's ConfigError: an env that cannot be built)
         ap.print_usage(sys.stderr)
-        print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+        print(f"{ap.prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     fe = cfg["final_eval"]
     if code == 0 and fe["enabled"]:

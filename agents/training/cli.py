@@ -8,8 +8,11 @@ import datetime as _dt
 import json
 import math
 import shlex
+import sys
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 from .checkpoints import latest_checkpoint
 from .config import ALGOS, DEFAULT_FINAL_EVAL_EPISODES, EVAL_SEED, FINAL_EVAL_SEED, load_run_config, resolve_config, versions, write_config
@@ -94,6 +97,37 @@ def output_dir_problem(path: Path, option: str) -> str | None:
     return problem(path, option)
 
 
+def check_wells_rows(cfg: dict[str, Any]) -> None:
+    """Every ``DrillStringWells-v0`` row of a resolved configuration (the main env, its evaluation env,
+    the parts of ``env_mix``) checked with its wells options (a pool by number is not drawn):
+    :class:`UsageError` naming the row."""
+    from drill_env.config import ConfigError
+    from drill_env.envs.wells_env import check_wells_env_kwargs
+    from drill_env.registration import WELLS_ENV_ID
+
+    rows = [("env_kwargs", cfg["env_id"], cfg["env_kwargs"]),
+            ("eval_env_kwargs", cfg["env_id"], {**cfg["env_kwargs"], **(cfg["eval"].get("env_kwargs") or {})})]
+    rows += [(f"env_mix {pid}", pid, part["env_kwargs"]) for pid, part in (cfg.get("env_mix") or {}).items()]
+    for what, env_id, kw in rows:
+        if env_id == WELLS_ENV_ID:
+            try:
+                check_wells_env_kwargs(kw)
+            except ConfigError as exc:
+                raise UsageError(f"{what}: {exc}") from None
+
+
+def never_started(run_dir: Path) -> bool:
+    """A run folder whose run never started: a config.yaml without a session, no checkpoint, no model
+    (a failed start; it may be started again)."""
+    if latest_checkpoint(run_dir / "checkpoints") is not None or (run_dir / "model.zip").exists():
+        return False
+    try:
+        cfg = yaml.safe_load((run_dir / "config.yaml").read_text())
+    except (OSError, yaml.YAMLError):
+        return False
+    return isinstance(cfg, dict) and not cfg.get("sessions") and not cfg.get("num_timesteps")
+
+
 def _resume_fixed(cfg: dict[str, Any]) -> dict[str, Any]:
     """Options fixed by the run's config.yaml on --resume (None: may not be given at all)."""
     return {"algo": cfg["algo"], "env_id": cfg["env_id"], "n_envs": cfg["n_envs"], "vec_env": cfg["vec_env"], "seed": cfg["seed"],
@@ -106,8 +140,18 @@ def resume_run(args: argparse.Namespace) -> tuple[dict[str, Any], Path]:
     run_dir = Path(args.resume)
     if not run_dir.is_dir():
         raise UsageError(f"--resume {args.resume!r}: no such run folder")
-    cfg = load_run_config(run_dir)
-    for name, fixed in _resume_fixed(cfg).items():
+    if never_started(run_dir):
+        raise UsageError(f"--resume {args.resume!r}: the run never started (no checkpoint, no session in config.yaml): "
+                         f"run the command that created it again, without --resume (the folder is reused)")
+    try:
+        cfg = load_run_config(run_dir)
+        fixed_options = _resume_fixed(cfg)
+    except UsageError:
+        raise
+    except (yaml.YAMLError, KeyError, TypeError, AttributeError, ValueError) as exc:
+        raise UsageError(f"--resume {args.resume!r}: {run_dir / 'config.yaml'} is not a train.py run configuration "
+                         f"({type(exc).__name__}: {exc}); start a new run with another --out") from None
+    for name, fixed in fixed_options.items():
         val = getattr(args, name)
         if val is not None and (fixed is None or val != fixed):
             raise UsageError(f"--{name.replace('_', '-')} cannot be changed on --resume (the run's config.yaml is used)")
@@ -151,9 +195,13 @@ def new_run(args: argparse.Namespace, command: list[str]) -> tuple[dict[str, Any
     args.eval_seed = EVAL_SEED if args.eval_seed is None else args.eval_seed
     args.eval_episodes = args.eval_episodes or 16
     cfg = resolve_config(args)
+    check_wells_rows(cfg)  # the wells env's own options, checked before the run folder is written
     run_dir = Path(args.out or f"runs/{args.algo}_{cfg['env_id']}_s{args.seed}")
     if run_dir.is_dir() and any(run_dir.iterdir()):
-        raise UsageError(f"--out {str(run_dir)!r} already holds files; use --resume {run_dir} or another --out")
+        if not never_started(run_dir):
+            raise UsageError(f"--out {str(run_dir)!r} already holds files; use --resume {run_dir} or another --out")
+        print(f"train.py: note: {run_dir} holds a run that never started (no checkpoint, no session): starting it afresh",
+              file=sys.stderr)
     problem = output_dir_problem(run_dir, "--out")  # before anything is built or trained
     if problem:
         raise UsageError(problem)
