@@ -3,6 +3,7 @@ front page whose links resolve and whose figures and tables live on the site's p
 
 import os
 import re
+import runpy
 import subprocess
 import sys
 from pathlib import Path
@@ -90,3 +91,17 @@ def test_readme_is_a_short_front_page():
                  "changelog.md", "tutorials/index.md", "api/index.md"):
         assert page in nav
         assert f"(docs/{page})" in README, f"README does not link docs/{page}"
+
+
+def test_a_model_card_is_linked_as_soon_as_it_exists(tmp_path):
+    pytest.importorskip("mkdocs", reason='the docs extra: pip install -e ".[docs]"')
+    hook = runpy.run_path(str(DOCS / "_hooks" / "drill_docs.py"))
+    for name in ("agent_a", "agent_b"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "config.yaml").write_text("algo: ppo\nenv_id: DrillString-v0\nenv_kwargs: {control_dt: 0.1}\n")
+    (tmp_path / "agent_a" / "MODEL_CARD.md").write_text("# agent_a\n")
+    rows = hook["models_table"](tmp_path).splitlines()
+    assert "[model card](models/agent_a/MODEL_CARD.md)" in rows[2]
+    assert "agent_b" in rows[3] and "MODEL_CARD" not in rows[3] and "`control_dt=0.1`" in rows[3]
+    # the site carries the cards (and figures) of models/, which makes those links resolve
+    assert "MODEL_CARD.md" in hook["MODEL_FILES"]

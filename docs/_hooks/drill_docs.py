@@ -90,15 +90,20 @@ def _blank_line_before_lists(markdown: str) -> str:
 
 
 def _rewrite_repo_links(markdown: str, src_uri: str, files: Files) -> str:
-    """``../models/X`` (relative to the page's place in the repository, ``docs/<src_uri>``) ->
-    the path of the site's copy of ``models/X``, relative to the page."""
-    here = posixpath.dirname(posixpath.join("docs", src_uri))
+    """A relative link that leaves the page's folder, read as a path in the repository (right on
+    GitHub), -> the same file in the site: ``docs/X`` is ``X``, ``models/X`` is the site's copy.
+
+    A page's place in the repository is ``docs/<src_uri>``, or ``<src_uri>`` for the files of
+    ``models/`` that the site carries (a model card)."""
+    repo_page = src_uri if src_uri.startswith("models/") else posixpath.join("docs", src_uri)
+    here = posixpath.dirname(repo_page)
 
     def sub(m: re.Match) -> str:
         target = posixpath.normpath(posixpath.join(here, m.group(2)))
-        if target.startswith("models/") and files.get_file_from_path(target) is not None:
-            return m.group(1) + posixpath.relpath(target, posixpath.dirname(src_uri) or ".")
-        return m.group(0)
+        site = target[len("docs/"):] if target.startswith("docs/") else target
+        if files.get_file_from_path(site) is None:
+            return m.group(0)  # left for MkDocs to report
+        return m.group(1) + posixpath.relpath(site, posixpath.dirname(src_uri) or ".")
 
     return _LINK.sub(sub, markdown)
 
@@ -184,9 +189,10 @@ def _model_config(path: Path) -> dict:
         return {}
 
 
-def models_table() -> str:
+def models_table(models: Path = MODELS) -> str:
+    """One row per run folder of ``models/``, its model card linked when it has one."""
     rows = ["| agent | algorithm | env | env options | trained on | files | model card |", "|---|---|---|---|---|---|---|"]
-    for d in sorted(p for p in MODELS.iterdir() if p.is_dir()):
+    for d in sorted(p for p in models.iterdir() if p.is_dir()):
         cfg = _model_config(d / "config.yaml")
         kw = ", ".join(f"`{k}={v!r}`" for k, v in (cfg.get("env_kwargs") or {}).items())
         figures = [f"[{p.stem}](models/{d.name}/{p.name})" for p in sorted(d.glob("*.png"))]
