@@ -60,7 +60,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from drill_env._cli import user_errors
+from drill_env._cli import print_error, user_errors
 
 from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, controller_entry, env_options, evaluate, jsonable, model_entry,
                        resolve_controllers)
@@ -915,8 +915,7 @@ def main(argv: Iterable[str] | None = None) -> int:
         evs = run_suite(groups, controllers, a.model, algos, a.episodes, a.seed_offset, DEFAULT_SETTLE, progress=not a.no_progress,
                         rules=a.rules, ablate_context=a.ablate_context)
     except (ValueError, TypeError, FileNotFoundError, RuntimeError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return print_error("python -m agents.benchmark", exc)
     summaries = {g: ev.summary() for g, ev in evs.items()}
     for g in groups:
         ev = evs[g.name]

@@ -66,7 +66,7 @@ from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from drill_env._cli import user_errors
+from drill_env._cli import print_error, user_errors
 
 # the pipeline's steps (agents.evaluation): policies -> rollout -> episode metrics -> statistics -> report
 from .evaluation.metrics import (EXTRA_METRICS, LABELS, METRICS, PER_EPISODE, REFERENCE_DT, ROBUST_METRICS, SCENARIO_KEYS,
@@ -372,8 +372,7 @@ def main(argv: Iterable[str] | None = None) -> int:
             raise ValueError(f"--episodes {a.episodes} must be at least 1")
         ev = evaluate(entries, a.episodes, a.seed, a.settle, progress=not a.no_progress)
     except (ValueError, TypeError, FileNotFoundError, RuntimeError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return print_error("python -m agents.evaluate", exc)
     print(describe_metrics(ev))
     print()
     print(format_table(ev, markdown=a.markdown))

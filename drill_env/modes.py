@@ -16,7 +16,7 @@ import sys
 import numpy as np
 from scipy.optimize import brentq
 
-from ._cli import HelpFormatter, user_errors
+from ._cli import HelpFormatter, print_error, user_errors
 from .config import ConfigError, DrillConfig, load_config
 from .fem import natural_frequencies
 
@@ -109,13 +109,11 @@ def main(argv: list[str] | None = None) -> int:
     p = _parser()
     args = p.parse_args(argv)
     if args.n < 1:
-        print("error: --n must be at least 1", file=sys.stderr)
-        return 2
+        return print_error("python -m drill_env.modes", "--n must be at least 1")
     try:
         cfg = load_config(args.config)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return print_error("python -m drill_env.modes", exc)
     model = args.model or cfg.model
     if model == "lumped" and args.mass is not None:
         p.error(f"--mass {args.mass} chooses the mass matrix of the finite-element model, and the lumped 2-DOF model has none "

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import integrator as ig
-from ._cli import HelpFormatter, figure_problem, output_file_problem, user_errors
+from ._cli import HelpFormatter, figure_problem, output_file_problem, print_error, user_errors
 from .config import ConfigError, DrillConfig, load_config
 from .metrics import WINDOW_S, series_metrics
 from .system import DrillSystem
@@ -187,6 +187,11 @@ def simulate(
     return _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy)
 
 
+#: the longest run [s] and the most samples a run may hold (each sample: every channel as float64)
+MAX_DURATION = 1e5
+MAX_SAMPLES = 5_000_000
+
+
 def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce=None,
            backward_rotation=None):
     """Validate every input of :func:`simulate` and build the system (cheap; nothing is simulated)."""
@@ -206,14 +211,14 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
         overrides["bit.backward_rotation"] = backward_rotation
     if overrides:
         cfg = cfg.replace(**overrides)
-    if not (duration > 0 and math.isfinite(duration)):
-        raise ValueError(f"duration = {duration} s must be a positive finite number (valid range: > 0)")
+    if not (duration > 0 and math.isfinite(duration) and duration <= MAX_DURATION):
+        raise ConfigError(f"duration = {duration} s must be a positive finite number (valid range: 0 < duration <= {MAX_DURATION:g} s)")
     if not math.isfinite(perturbation):
-        raise ValueError(f"perturbation = {perturbation} rad must be finite")
+        raise ConfigError(f"perturbation = {perturbation} rad must be finite")
     if not (isinstance(sample_dt, (int, float)) and math.isfinite(sample_dt) and sample_dt > 0):
-        raise ValueError(f"sample_dt = {sample_dt} s must be a positive finite number (valid range: > 0)")
+        raise ConfigError(f"sample_dt = {sample_dt} s must be a positive finite number (valid range: > 0)")
     if sample_dt > duration / 2:
-        raise ValueError(
+        raise ConfigError(
             f"sample_dt = {sample_dt:g} s is too long for duration = {duration:g} s: the run would hold fewer than "
             f"two samples (valid range: dt <= sample_dt <= duration / 2 = {duration / 2:g} s)"
         )
@@ -221,9 +226,16 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
     dt = sys_.dt
     every = int(round(sample_dt / dt))
     if every < 1 or abs(every * dt - sample_dt) > 1e-9 * max(sample_dt, 1.0):
-        raise ValueError(
+        raise ConfigError(
             f"sample_dt = {sample_dt} s must be a whole multiple of the step dt = {dt} s "
             f"(valid: sample_dt = k dt, k >= 1)"
+        )
+    samples = int(duration / sample_dt)
+    if samples > MAX_SAMPLES:
+        raise ConfigError(
+            f"sample_dt = {sample_dt:g} s over duration = {duration:g} s gives {samples:.3g} samples of {ig.N_CHANNELS} channels "
+            f"(about {samples * ig.N_CHANNELS * 8 / 1e9:.2g} GB; valid range: duration / sample_dt <= {MAX_SAMPLES:g}): "
+            f"sample less often or simulate less"
         )
     return cfg, sys_, every
 
@@ -401,8 +413,7 @@ def main(argv: list[str] | None = None) -> int:
         cfg, sys_, every = _setup(args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
                                   args.perturbation, False, args.on_bounce, args.backward_rotation)
     except (ConfigError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return print_error("python -m drill_env.simulate", exc)
     # the outputs must be writable before anything is simulated
     if Path(args.out).suffix != ".npz":
         parser.error(f"--out {args.out!r} must be a file name ending in .npz (NumPy would write {args.out}.npz)")

@@ -42,9 +42,9 @@ def as_well_config(value: Any, what: str) -> DrillConfig:
         return value
     if isinstance(value, (str, Path)):
         if not Path(value).is_file():
-            raise ValueError(f"{what} = {str(value)!r}: no such YAML file")
+            raise ConfigError(f"{what} = {str(value)!r}: no such YAML file")
         return load_config(value)
-    raise ValueError(f"{what} must be a YAML path, a DrillConfig or a drill_env.wells.Well, got {type(value).__name__}")
+    raise ConfigError(f"{what} must be a YAML path, a DrillConfig or a drill_env.wells.Well, got {type(value).__name__}")
 
 
 

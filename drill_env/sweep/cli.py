@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .._cli import HelpFormatter, figure_problem, output_file_problem, user_errors
+from .._cli import HelpFormatter, figure_problem, output_file_problem, print_error, user_errors
 from ..config import ConfigError, load_config
 from .cells import METRICS, stick_slip_indicator
 from .core import DEFAULT_DURATION, sweep
@@ -133,8 +133,7 @@ def main(argv: list[str] | None = None) -> int:
             progress=not args.no_progress, log=log,
         )
     except (ConfigError, SweepError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return print_error("python -m drill_env.sweep", exc)
     except KeyboardInterrupt:
         ck = checkpoint_path(args.out)
         print(f"\ninterrupted: the finished cells are in {ck}; run the same command again to resume", file=sys.stderr)
@@ -151,8 +150,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             res.plot(args.plot, metric=args.metric, title=args.title)
         except SweepError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+            return print_error("python -m drill_env.sweep", exc)
         print(f"wrote {args.plot}")
     return 0
 
