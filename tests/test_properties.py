@@ -1,0 +1,440 @@
+"""Property-based tests (hypothesis) of the entry points: the configuration, the env and wells
+options, the generator's ranges and the command lines' argument parsers. Every drawn input either
+raises the package's error (:class:`drill_env.config.ConfigError`; a command line: exit 2 with one
+line on stderr) whose message names a field, or is accepted and runs to finite results, within a
+time bound. The default run draws a few examples per property (``EXAMPLES``); the tests marked slow
+draw many more."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import time
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+hypothesis = pytest.importorskip("hypothesis")
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+import drill_env  # noqa: E402,F401  (registration)
+from drill_env import wells as W  # noqa: E402
+from drill_env.config import ConfigError, default_config, make_config  # noqa: E402
+from drill_env.envs.config import EnvConfig, make_env_config  # noqa: E402
+from drill_env.envs.wells_env import WELLS_OPTIONS, check_wells_env_kwargs  # noqa: E402
+from drill_env.system import DrillSystem  # noqa: E402
+from drill_env.units import rpm_to_rad  # noqa: E402
+
+EXAMPLES = 25  # per property in the default run
+SLOW_EXAMPLES = 300
+LUMPED = "DrillStringLumped-v0"
+
+
+def fast(n: int = EXAMPLES):
+    return settings(max_examples=n, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+                    database=None)
+
+
+def slow(n: int = SLOW_EXAMPLES):
+    return settings(max_examples=n, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture], database=None)
+
+
+# ------------------------------------------------------------------ values: good, bad and odd
+def numbers(lo: float, hi: float) -> st.SearchStrategy:
+    """Mostly inside [lo, hi], sometimes at or beyond its ends, zero, negative, huge, NaN or infinite."""
+    return st.one_of(
+        st.floats(lo, hi, allow_nan=False, allow_infinity=False),
+        st.floats(lo, hi, allow_nan=False, allow_infinity=False),
+        st.sampled_from([0.0, -1.0, lo, hi, 2 * hi + 1, 1e300, -1e300, math.nan, math.inf, -math.inf]),
+        st.floats(allow_nan=True, allow_infinity=True),
+    )
+
+
+odd = st.one_of(st.booleans(), st.text(max_size=5), st.none(), st.lists(st.integers(), max_size=3), st.integers(-10, 10))
+
+
+def value(lo: float, hi: float) -> st.SearchStrategy:
+    inside = st.floats(lo, hi, allow_nan=False, allow_infinity=False)
+    return st.one_of(inside, inside, inside, numbers(lo, hi), odd)
+
+
+def names_a_field(msg: str, fields) -> bool:
+    """The message names a field: its dotted path, or its name followed by '=' or ':'."""
+    for f in fields:
+        leaf = f.rsplit(".", 1)[-1]
+        if f in msg or re.search(rf"(?<![\w.]){re.escape(leaf)}\b ?[=:]", msg):
+            return True
+    return False
+
+
+def _leaves(node, prefix=""):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _leaves(v, f"{prefix}{k}.")
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _leaves(v, f"{prefix}{i}.")
+    else:
+        yield prefix[:-1]
+
+
+CONFIG_FIELDS = sorted(set(_leaves(default_config().to_dict())) | {"string.sections", "string.sections.0.element_length",
+                                                                     "string.sections.1.element_length"})
+
+
+# ------------------------------------------------------------------ the configuration
+CONFIG_VALUES = {
+    "operation.wob_kn": value(5.0, 40.0), "operation.rpm": value(10.0, 300.0), "operation.gravity": value(0.0, 20.0),
+    "operation.mud_density": value(0.0, 3000.0), "material.E": value(1e10, 5e11), "material.G": value(1e10, 2e11),
+    "material.rho": value(1000.0, 20000.0), "rock.epsilon": value(1e6, 5e8), "rock.sigma": value(0.0, 5e8),
+    "rock.mu": value(0.0, 2.0), "rock.zeta": value(0.1, 2.0), "bit.radius": value(0.05, 0.3), "bit.blades": value(1, 12),
+    "bit.wear_flat_length": value(0.0, 5e-3), "damping.beta_axial": value(0.0, 1e-2), "damping.beta_torsional": value(0.0, 1e-2),
+    "numerics.dt": st.one_of(value(1e-5, 5e-3), st.just("auto"), st.just("AUTO "), st.just("2e-3")),
+    "numerics.stability_safety": value(0.1, 1.0), "string.sections.0.length": value(10.0, 5000.0),
+    "string.sections.0.r_outer": value(0.03, 0.1), "string.sections.0.r_inner": value(0.0, 0.08),
+    "string.sections.0.elements": value(1, 400), "string.sections.1.element_length": value(0.5, 100.0),
+    "top.mode": st.sampled_from(["imposed", "top_drive", "martian"]), "model": st.sampled_from(["fe", "lumped", "xx"]),
+    "bit.backward_rotation": st.sampled_from(["allowed", "hindered", "maybe"]),
+}
+config_overrides = st.dictionaries(st.sampled_from(sorted(CONFIG_VALUES)), st.none(), max_size=6).flatmap(
+    lambda d: st.fixed_dictionaries({k: CONFIG_VALUES[k] for k in d}))
+
+
+def _check_config(over: dict) -> None:
+    t0 = time.perf_counter()
+    try:
+        cfg = make_config(**over)
+    except ConfigError as exc:
+        assert names_a_field(str(exc), CONFIG_FIELDS), str(exc)
+        return
+    # accepted: a bounded cost, and a short run of it gives finite numbers
+    n = sum(s.elements for s in cfg.string.sections) if cfg.model == "fe" else 2
+    assert n / cfg.numerics.dt <= 5e7
+    s = DrillSystem(cfg)
+    steady = s.reset_steady(cfg.operation.wob_kn * 1e3, rpm_to_rad(cfg.operation.rpm), 0.1)
+    s.advance(int(round(0.05 / s.dt)) or 1, rpm_to_rad(cfg.operation.rpm), steady.hook_load)
+    assert np.isfinite(s.state).all() and math.isfinite(cfg.string_weight)
+    assert time.perf_counter() - t0 < 10.0
+
+
+@fast()
+@given(config_overrides)
+def test_configuration_property(over):
+    _check_config(over)
+
+
+@pytest.mark.slow
+@slow()
+@given(config_overrides)
+def test_configuration_property_many(over):
+    _check_config(over)
+
+
+# ------------------------------------------------------------------ the env options
+ENV_VALUES = {
+    "dt": value(1e-4, 5e-3), "rig": st.sampled_from(["top_drive", "imposed", "x"]),
+    "drive": st.sampled_from(["stiff", "soft_torque", "soft_speed", "z_torque", "x"]),
+    "top_drive_inertia": value(100.0, 1e4), "stiff_kp": value(1.0, 1e5), "soft_speed_kp": value(1.0, 1e4),
+    "soft_torque_gain": value(1e-6, 1e-2), "z_torque_gain": value(1e-6, 1e-2), "control_dt": value(0.002, 0.2),
+    "action_mode": st.sampled_from(["absolute", "increment", "x"]), "rpm_band": value(1.0, 100.0), "wob_band_kn": value(0.1, 10.0),
+    "rpm_limits": st.tuples(value(1.0, 100.0), value(50.0, 500.0)), "setpoint_latency": value(0.0, 1.0),
+    "setpoint_latency_range": st.one_of(st.none(), st.tuples(value(0.0, 0.5), value(0.0, 1.0))),
+    "downhole": st.one_of(st.booleans(), odd), "obs_noise": value(0.0, 0.5), "telemetry_delay": value(0.0, 2.0),
+    "telemetry_period": value(0.0, 1.0), "telemetry_delay_range": st.one_of(st.none(), st.tuples(value(0.0, 1.0), value(0.0, 2.0))),
+    "w_rop": value(0.0, 5.0), "terminate_on_bounce": st.one_of(st.booleans(), odd), "speed_ema_tau": value(0.1, 100.0),
+    "rpm_range": st.tuples(value(10.0, 80.0), value(40.0, 150.0)), "wob_kn_range": st.tuples(value(5.0, 20.0), value(10.0, 30.0)),
+    "epsilon_mpa_range": st.tuples(value(1.0, 100.0), value(50.0, 200.0)), "mu_range": st.tuples(value(0.0, 1.0), value(0.3, 2.0)),
+    "perturbation_range": st.tuples(value(0.0, 2.0), value(0.5, 5.0)), "warmup_max": value(1.0, 200.0),
+    "warmup_attempts": value(1, 30), "not_an_option": st.integers(),
+}
+env_kwargs = st.dictionaries(st.sampled_from(sorted(ENV_VALUES)), st.none(), max_size=5).flatmap(
+    lambda d: st.fixed_dictionaries({k: ENV_VALUES[k] for k in d}))
+ENV_FIELDS = sorted(EnvConfig.model_fields) + ["not_an_option", "numerics.dt", "epsilon_mpa", "rpm", "wob_kn"]
+
+
+def _check_env(kw: dict) -> None:
+    t0 = time.perf_counter()
+    try:
+        make_env_config(**kw)
+        env = gym.make(LUMPED, max_episode_steps=3, **kw)
+    except ConfigError as exc:
+        assert names_a_field(str(exc), ENV_FIELDS), str(exc)
+        return
+    obs, _ = env.reset(seed=0, options={"warmup": False})
+    assert np.isfinite(obs).all()
+    for _ in range(2):
+        obs, r, *_ = env.step(np.array([0.3, -0.2], dtype=np.float32))
+        assert np.isfinite(obs).all() and math.isfinite(r)
+    assert time.perf_counter() - t0 < 20.0
+
+
+@fast()
+@given(env_kwargs)
+def test_env_options_property(kw):
+    _check_env(kw)
+
+
+@pytest.mark.slow
+@slow()
+@given(env_kwargs)
+def test_env_options_property_many(kw):
+    _check_env(kw)
+
+
+# ------------------------------------------------------------------ the generator's ranges and the wells options
+def _pair(lo, hi):
+    return st.one_of(st.tuples(value(lo, hi), value(lo, hi)).map(list), st.tuples(numbers(lo, hi), numbers(lo, hi)).map(sorted), odd)
+
+
+RANGE_VALUES = {k: _pair(lo, hi) for k, (lo, hi, _, _) in W.RANGE_LIMITS.items()}
+RANGE_VALUES.update({"pipes": st.one_of(st.lists(st.sampled_from(list(W.PIPES) + ["7 5/8"]), max_size=3), odd),
+                     "mud_probability": value(0.0, 1.0), "high_weight_share": value(0.0, 1.0),
+                     "operating_point_attempts": value(1, 10), "horizon_s": value(1.0, 200.0),
+                     "element_length": value(1.0, 100.0), "no_such_range": st.integers()})
+well_ranges = st.dictionaries(st.sampled_from(sorted(RANGE_VALUES)), st.none(), max_size=4).flatmap(
+    lambda d: st.fixed_dictionaries({k: RANGE_VALUES[k] for k in d}))
+RANGE_FIELDS = sorted(RANGE_VALUES) + ["pipe"]
+
+
+@fast()
+@given(well_ranges)
+def test_generator_ranges_property(ranges):
+    try:
+        r = W.check_ranges(ranges)
+    except ConfigError as exc:
+        assert names_a_field(str(exc), RANGE_FIELDS) or "well-generator range(s)" in str(exc), str(exc)
+        return
+    assert set(r) == set(W.DEFAULT_RANGES)
+
+
+WELLS_VALUES = {"well_ranges": st.one_of(well_ranges, odd), "physics_cache": value(1, 10), "well_pool": st.one_of(
+    st.integers(-2, 5000), st.just("no_such_pool.json"), odd), "well_pool_seed": value(0, 100), "start_phases": value(1, 80),
+    "control_dt": value(0.005, 0.1), "dt": st.one_of(st.none(), value(1e-4, 5e-3)), "rpm_limits": ENV_VALUES["rpm_limits"],
+    "downhole": ENV_VALUES["downhole"]}
+wells_kwargs = st.dictionaries(st.sampled_from(sorted(WELLS_VALUES)), st.none(), max_size=4).flatmap(
+    lambda d: st.fixed_dictionaries({k: WELLS_VALUES[k] for k in d}))
+
+
+def _check_wells(kw: dict) -> None:
+    t0 = time.perf_counter()
+    try:
+        check_wells_env_kwargs(kw)  # a pool by number is not drawn
+    except ConfigError as exc:
+        fields = ENV_FIELDS + RANGE_FIELDS + list(WELLS_OPTIONS) + ["config"]
+        assert names_a_field(str(exc), fields) or "well-generator range(s)" in str(exc), str(exc)
+        return
+    assert time.perf_counter() - t0 < 5.0
+
+
+@fast()
+@given(wells_kwargs)
+def test_wells_options_property(kw):
+    _check_wells(kw)
+
+
+@pytest.mark.slow
+@slow()
+@given(wells_kwargs)
+def test_wells_options_property_many(kw):
+    _check_wells(kw)
+
+
+@pytest.mark.slow
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture], database=None)
+@given(well_ranges)
+def test_generator_draws_are_bounded(ranges):
+    """A draw from any accepted ranges ends within a time bound: a well with finite numbers, or the
+    bounded search's ConfigError (a short horizon and few attempts keep each example cheap)."""
+    ranges = {**ranges, "horizon_s": 20.0, "operating_point_attempts": 1}
+    ranges.setdefault("depth_m", (1000.0, 2000.0))
+    t0 = time.perf_counter()
+    try:
+        W.check_ranges(ranges)
+    except ConfigError:
+        return
+    old = W.MAX_DRAWS
+    W.MAX_DRAWS = 3
+    try:
+        w = W.draw_well(np.random.default_rng(0), **ranges)
+    except ConfigError as exc:
+        assert "well-generator ranges" in str(exc)
+    else:
+        assert math.isfinite(w.rpm) and math.isfinite(w.wob_kn) and math.isfinite(w.perturbation) and w.regime in W.REGIMES
+    finally:
+        W.MAX_DRAWS = old
+    assert time.perf_counter() - t0 < 120.0
+
+
+# ------------------------------------------------------------------ the command lines' argument parsers
+class _Ran(Exception):
+    """Raised by a stubbed work function: the command got past its checks."""
+
+
+def _tokens(options: dict[str, st.SearchStrategy]) -> st.SearchStrategy:
+    """An argv: some of ``options``, each with a drawn value (or none), and now and then a stray token."""
+    pair = st.sampled_from(sorted(options)).flatmap(lambda o: options[o].map(lambda v: [o] if v is None else [o, v]))
+    return st.lists(st.one_of(pair, pair, pair, st.sampled_from([["--bogus"], ["x"], ["--"]])), max_size=5).map(
+        lambda parts: [t for p in parts for t in p])
+
+
+NUM = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr), st.integers(-5, 3000).map(str),
+                st.sampled_from(["", "abc", "1e400", "-0", "nan", "0.01", "1"]))
+FLAG = st.just(None)
+
+
+def _run_cli(main, argv: list[str], capsys) -> int:
+    t0 = time.perf_counter()
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        code = exc.code
+    except _Ran:
+        code = None
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert code in (0, 2, None), (argv, code, err)
+    if code == 2:
+        assert len([x for x in err.splitlines() if "error:" in x]) == 1, err
+    assert time.perf_counter() - t0 < 30.0
+    return code
+
+
+SIMULATE = {"--wob": NUM, "--rpm": NUM, "--duration": st.one_of(NUM, st.sampled_from(["0.2", "0.5"])), "--dt": NUM,
+            "--sample-dt": NUM, "--model": st.sampled_from(["fe", "lumped", "x"]), "--perturbation": NUM,
+            "--on-bounce": st.sampled_from(["stop", "continue", "x"]), "--config": st.sampled_from(["configs/paper.yaml", "nope.yaml"]),
+            "--plot": st.sampled_from(["x.xyz", "x"]), "--no-progress": FLAG}
+
+
+@fast()
+@given(_tokens(SIMULATE))
+def test_simulate_parser_property(tmp_path_factory, capsys, argv):
+    from drill_env import simulate
+
+    out = tmp_path_factory.mktemp("sim") / "r.npz"
+    # long runs are stubbed (a run itself is the configuration property's); a short one runs for real
+    real = simulate._run
+
+    def run(cfg, sys_, every, duration, *a, **k):
+        if duration > 1.0:
+            raise _Ran
+        return real(cfg, sys_, every, duration, *a, **k)
+
+    simulate._run = run
+    try:
+        code = _run_cli(simulate.main, argv + ["--out", str(out), "--no-progress"], capsys)
+    finally:
+        simulate._run = real
+    if code == 0 and out.exists():
+        data = np.load(out)
+        assert all(np.isfinite(data[k]).all() for k in data.files if data[k].dtype.kind == "f")
+
+
+SWEEP = {"--wob": st.one_of(NUM, st.sampled_from(["10:25:4", "12,13", "25:10:16", "a,b"])), "--rpm": NUM,
+         "--param": st.sampled_from(["rock.mu=0.5,0.6", "numerics.dt=auto", "rock.nope=1", "string.sections.0.element_length=10",
+                                     "bit=1", "x"]),
+         "--duration": NUM, "--model": st.sampled_from(["fe", "lumped", "x"]), "--workers": NUM, "--sample-dt": NUM,
+         "--metric": st.sampled_from(["stick_slip_index", "x"]), "--strict": FLAG}
+
+
+@fast()
+@given(_tokens(SWEEP))
+def test_sweep_parser_property(tmp_path_factory, capsys, monkeypatch, argv):
+    from drill_env.sweep import cli
+
+    monkeypatch.setattr(cli, "sweep", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    _run_cli(cli.main, argv + ["--out", str(tmp_path_factory.mktemp("sw") / "s.json"), "--no-progress"], capsys)
+
+
+POOL = {"--seed": NUM, "--ranges": st.one_of(well_ranges.map(json.dumps), st.sampled_from(["[1]", "{", "{}"])), "--no-cache": FLAG}
+
+
+@fast()
+@given(st.one_of(NUM, st.just("3")), _tokens(POOL))
+def test_make_pool_parser_property(tmp_path_factory, capsys, monkeypatch, n, argv):
+    from drill_env import make_pool
+    from drill_env.envs import wells_env
+
+    monkeypatch.setattr(wells_env, "draw_pool", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    _run_cli(make_pool.main, [n] + argv + ["--out", str(tmp_path_factory.mktemp("pool") / "p.json"), "--no-progress"], capsys)
+
+
+MODES = {"--n": NUM, "--model": st.sampled_from(["fe", "lumped", "x"]), "--mass": st.sampled_from(["lumped", "consistent", "x"]),
+         "--config": st.sampled_from(["configs/paper.yaml", "nope.yaml"]), "--json": FLAG, "--exact": FLAG}
+
+
+@fast()
+@given(_tokens(MODES))
+def test_modes_parser_property(capsys, argv):
+    from drill_env import modes
+
+    _run_cli(modes.main, argv, capsys)
+
+
+EVALUATE = {"--controllers": st.sampled_from(["constant", "all", "nope", "", "z_torque,constant"]), "--episodes": NUM, "--seed": NUM,
+            "--settle": NUM, "--env-id": st.sampled_from([LUMPED, "DrillStringWells-v0", "Nope-v0"]),
+            "--env-kwargs": st.one_of(env_kwargs.map(lambda d: json.dumps(d, default=str)), wells_kwargs.map(
+                lambda d: json.dumps(d, default=str)), st.sampled_from(["{", "[]"])),
+            "--model": st.sampled_from(["nope.zip"]), "--plot": st.sampled_from(["x.xyz"])}
+
+
+@fast()
+@given(_tokens(EVALUATE))
+def test_evaluate_parser_property(capsys, monkeypatch, argv):
+    from agents import evaluate as ev
+
+    monkeypatch.setattr(ev, "evaluate", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    _run_cli(ev.main, argv + ["--no-progress"], capsys)
+
+
+BENCHMARK = {"--suite": st.sampled_from(["tiny", "standard", "x"]), "--groups": st.sampled_from(["paper", "paper,paper", "nope", "", "paper,latency"]),
+             "--controllers": st.sampled_from(["constant", "nope", ""]), "--episodes": NUM, "--seed-offset": NUM,
+             "--goal": st.sampled_from(["constant", "ghost"]), "--pool": st.sampled_from(["v=constant", "v", "v=ghost"]),
+             "--rules": FLAG, "--ablate-context": FLAG, "--model": st.sampled_from(["nope.zip"]), "--plot": st.sampled_from(["x.xyz"])}
+
+
+@fast()
+@given(_tokens(BENCHMARK))
+def test_benchmark_parser_property(capsys, monkeypatch, argv):
+    from agents import benchmark as B
+
+    monkeypatch.setattr(B, "run_suite", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    _run_cli(B.main, argv + ["--no-progress"], capsys)
+
+
+@pytest.mark.slow
+@slow(100)
+@given(_tokens(BENCHMARK), _tokens(EVALUATE))
+def test_agents_parsers_property_many(capsys, monkeypatch, bargv, eargv):
+    from agents import benchmark as B
+    from agents import evaluate as ev
+
+    monkeypatch.setattr(B, "run_suite", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    monkeypatch.setattr(ev, "evaluate", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    _run_cli(B.main, bargv + ["--no-progress"], capsys)
+    _run_cli(ev.main, eargv + ["--no-progress"], capsys)
+
+
+TRAIN = {"--algo": st.sampled_from(["ppo", "sac", "dqn"]), "--env-id": st.sampled_from([LUMPED, "DrillStringWells-v0", "Nope-v0"]),
+         "--env-kwargs": EVALUATE["--env-kwargs"], "--total-timesteps": NUM, "--n-envs": NUM, "--seed": NUM,
+         "--eval-freq": NUM, "--resume": st.sampled_from(["nope_dir"])}
+
+
+@fast()
+@given(_tokens(TRAIN))
+def test_train_parser_property(tmp_path_factory, capsys, monkeypatch, argv):
+    pytest.importorskip("stable_baselines3")
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    if str(root) not in sys.path:
+        sys.path.insert(0, str(root))
+    import train
+
+    monkeypatch.setattr(train, "train", lambda *a, **k: (_ for _ in ()).throw(_Ran()))
+    monkeypatch.chdir(root)
+    out = tmp_path_factory.mktemp("train") / "run"
+    _run_cli(train.main, argv + ["--out", str(out), "--no-progress-bar", "--no-final-eval"], capsys)
