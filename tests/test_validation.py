@@ -107,6 +107,24 @@ def test_simulate_refuses_a_costly_config_at_once(tmp_path, capsys):
     assert "string.sections" in line and time.perf_counter() - t0 < 10.0
 
 
+def test_a_sweep_too_large_is_refused_before_it_is_planned(tmp_path, capsys):
+    from drill_env.sweep.cli import main
+
+    t0 = time.perf_counter()
+    for wob, msg in (("10:30:1000000000", "points is too many"), ("10:30:5000", "the grid has 25,000,000 cells")):
+        line = _one_line_error(capsys, main(["--wob", wob, "--rpm", "10:300:5000", "--out", str(tmp_path / "s.json"), "--no-progress"]))
+        assert msg in line
+    assert time.perf_counter() - t0 < 10.0
+
+
+def test_simulate_bounds_the_duration_and_the_samples(tmp_path, capsys):
+    from drill_env.simulate import main
+
+    out = str(tmp_path / "r.npz")
+    assert "0 < duration <= 100000 s" in _one_line_error(capsys, main(["--duration", "1e6", "--out", out]))
+    assert "duration / sample_dt <= 5e+06" in _one_line_error(capsys, main(["--duration", "90000", "--out", out]))
+
+
 # ------------------------------------------------------------------ 4. train.py: validated before the run folder
 @pytest.fixture
 def train_module(monkeypatch):

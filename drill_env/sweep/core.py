@@ -26,6 +26,7 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_DURATION", "SweepResult", "sweep"]
 
+MAX_CELLS = 100_000  # the largest grid (each cell is validated when the sweep is planned)
 DEFAULT_DURATION = 400.0  # s: the paper-case trend is settled (first sticks at 36-96 s; metrics over 200-400 s)
 
 
@@ -129,6 +130,10 @@ def _axes(axes: Mapping[str, Any] | Sequence[Axis] | None, base: DrillConfig) ->
     dup = sorted({p for p in paths if paths.count(p) > 1})
     if dup:
         raise SweepError(f"configuration path {dup[0]!r} is swept twice (--wob is operation.wob_kn, --rpm is operation.rpm)")
+    n = math.prod(len(a.values) for a in axis_list)
+    if n > MAX_CELLS:
+        raise SweepError(f"the grid has {n:,} cells ({' x '.join(f'{a.name} {len(a.values)}' for a in axis_list)}; valid range: at "
+                         f"most {MAX_CELLS:,} cells): fewer values per axis, or several sweeps")
     return axis_list
 
 

@@ -49,6 +49,7 @@ class Axis:
         return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in self.values)
 
 
+MAX_AXIS_VALUES = 100_000  # the most values of one axis (a grid holds at most drill_env.sweep.core.MAX_CELLS cells)
 FORMAT_HELP = "START:STOP:N (N values from START to STOP inclusive), a comma-separated list, or one value"
 
 
@@ -87,6 +88,8 @@ def parse_values(spec: str | float | Sequence, name: str = "values") -> list:
                 raise SweepError(f"{what}: N = {parts[2]!r} must be a whole number of points >= 1") from None
             if n < 1:
                 raise SweepError(f"{what}: N = {n} must be at least 1")
+            if n > MAX_AXIS_VALUES:
+                raise SweepError(f"{what}: N = {n} points is too many (valid range: 1 <= N <= {MAX_AXIS_VALUES:,})")
             if n == 1:
                 if a != b:
                     raise SweepError(f"{what}: N = 1 gives one value, so START and STOP must be equal (got {a:g} and {b:g})")
