@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import time
 
 import gymnasium as gym
@@ -365,6 +366,20 @@ def test_complex_batched_actions_are_refused():
 def test_options_with_nothing_to_act_on_are_refused(kw, msg):
     with pytest.raises(ConfigError, match=msg):
         gym.make(LUMPED, **kw)
+
+
+@pytest.mark.parametrize("kw, msg", [({"control_dt": "0.01"}, "control_dt: a number is needed, not text"),
+                                     ({"rpm_range": ["40", 70]}, "rpm_range: a (low, high) pair of numbers is needed")])
+def test_env_options_given_as_text_are_refused(kw, msg):
+    with pytest.raises(ConfigError, match=re.escape(msg)):
+        gym.make(LUMPED, **kw)
+
+
+@pytest.mark.parametrize("v", ["60", 60 + 0j])
+def test_reset_options_given_as_text_or_complex_are_refused(v):
+    env = gym.make(LUMPED, max_episode_steps=5)
+    with pytest.raises(ConfigError, match=r"reset option rpm = .* must be a number \(a real one"):
+        env.reset(seed=0, options={"rpm": v, "warmup": False})
 
 
 # ------------------------------------------------------------------ 13. results not measured are not reported

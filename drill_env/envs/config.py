@@ -13,9 +13,10 @@ import math
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
-from ..config import ConfigError, DrillConfig, _format_error, reject_bool
+from ..config import ConfigError, DrillConfig, _format_error, _is_numeric, reject_bool
 
 __all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "REALISM_KNOBS", "check_scenario_value",
            "whole_intervals"]
@@ -80,6 +81,13 @@ class EnvConfig(BaseModel):
     @field_validator("*", mode="before")
     @classmethod
     def _no_bool(cls, value: Any, info: ValidationInfo) -> Any:
+        # a number is a number: not a boolean, not text (pydantic would parse "0.01"), not a pair of them
+        field = cls.model_fields.get(info.field_name or "")
+        if field is not None and _is_numeric(field.annotation) and isinstance(value, (str, bytes)):
+            raise ValueError("a number is needed, not text")
+        if field is not None and field.annotation in (Range, Range | None) and isinstance(value, (list, tuple)):
+            if any(isinstance(x, (bool, np.bool_, str, bytes)) for x in value):
+                raise ValueError("a (low, high) pair of numbers is needed")
         return reject_bool(cls, value, info)
 
     # ---- physics -------------------------------------------------------------------------
@@ -236,17 +244,21 @@ def _short(config: Any) -> str:
 
 
 def stated_model(config: Any) -> str | None:
-    """The model a configuration states: the ``model`` key of a YAML file (None if it has none), or a
-    :class:`DrillConfig`'s model when it is not the default ``fe`` (a configuration built without a
-    ``model`` is ``fe``, and the env's model then applies)."""
+    """The model a configuration asks for, other than the default: ``"lumped"`` when a YAML file's
+    ``model`` key or a :class:`DrillConfig` says so, else None. Every configuration describes a
+    finite-element string (``fe``, the default, which ``configs/paper.yaml`` restates), which the lumped
+    env reduces to two degrees of freedom; a configuration that asks for the lumped model is refused by
+    an FE env rather than silently run as a finite-element string."""
     if config is None:
         return None
     if isinstance(config, DrillConfig):
-        return config.model if config.model != "fe" else None
-    from ..config import read_yaml
+        model = config.model
+    else:
+        from ..config import read_yaml
 
-    data = read_yaml(config)
-    return data.get("model") if isinstance(data, dict) and isinstance(data.get("model"), str) else None
+        data = read_yaml(config)
+        model = data.get("model") if isinstance(data, dict) else None
+    return model if isinstance(model, str) and model != "fe" else None
 
 
 def default_env_config() -> EnvConfig:

@@ -222,10 +222,9 @@ class Physics:
                 continue
             if isinstance(v, (bool, np.bool_)):
                 raise ConfigError(f"reset option {k} = {v!r} must be a number, not a boolean")
-            try:
-                x = float(v)
-            except (TypeError, ValueError):
-                raise ConfigError(f"reset option {k} = {v!r} must be a number") from None
+            if not isinstance(v, (int, float, np.integer, np.floating)):  # not text, not complex: no silent conversion
+                raise ConfigError(f"reset option {k} = {v!r} must be a number (a real one, not {type(v).__name__})")
+            x = float(v)
             if k in REALISM_KEYS:
                 self._check_realism_option(k, x)
                 out[k] = x
