@@ -172,6 +172,13 @@ def test_a_run_that_never_started_can_be_started_again(train_module, tmp_path, c
     assert "never started" in capsys.readouterr().err
 
 
+def test_train_integer_options_that_overflow_are_usage_errors(train_module, capsys):
+    for value in ("1e400", "inf", "nan"):
+        with pytest.raises(SystemExit) as exc:
+            train_module.main(["--algo", "ppo", "--n-envs", value])
+        assert "is not an integer" in _one_line_error(capsys, exc.value.code)
+
+
 @pytest.mark.parametrize("text", ["algo: [ppo\n", "- a list\n", "algo: ppo\n"])
 def test_resume_of_a_malformed_config_yaml_is_a_clear_error(train_module, tmp_path, capsys, text):
     out = tmp_path / "run"

@@ -27,7 +27,7 @@ def positive_int(text: str) -> int:
         v = int(float(text))
         if v != float(text):
             raise ValueError
-    except ValueError:
+    except (ValueError, OverflowError):  # OverflowError: inf, 1e400
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
     if v < 1:
         raise argparse.ArgumentTypeError(f"{text} must be a positive integer (>= 1)")
