@@ -97,25 +97,6 @@ def output_dir_problem(path: Path, option: str) -> str | None:
     return problem(path, option)
 
 
-def check_wells_rows(cfg: dict[str, Any]) -> None:
-    """Every ``DrillStringWells-v0`` row of a resolved configuration (the main env, its evaluation env,
-    the parts of ``env_mix``) checked with its wells options (a pool by number is not drawn):
-    :class:`UsageError` naming the row."""
-    from drill_env.config import ConfigError
-    from drill_env.envs.wells_env import check_wells_env_kwargs
-    from drill_env.registration import WELLS_ENV_ID
-
-    rows = [("env_kwargs", cfg["env_id"], cfg["env_kwargs"]),
-            ("eval_env_kwargs", cfg["env_id"], {**cfg["env_kwargs"], **(cfg["eval"].get("env_kwargs") or {})})]
-    rows += [(f"env_mix {pid}", pid, part["env_kwargs"]) for pid, part in (cfg.get("env_mix") or {}).items()]
-    for what, env_id, kw in rows:
-        if env_id == WELLS_ENV_ID:
-            try:
-                check_wells_env_kwargs(kw)
-            except ConfigError as exc:
-                raise UsageError(f"{what}: {exc}") from None
-
-
 def never_started(run_dir: Path) -> bool:
     """A run folder whose run never started: a config.yaml without a session, no checkpoint, no model
     (a failed start; it may be started again)."""
@@ -195,7 +176,6 @@ def new_run(args: argparse.Namespace, command: list[str]) -> tuple[dict[str, Any
     args.eval_seed = EVAL_SEED if args.eval_seed is None else args.eval_seed
     args.eval_episodes = args.eval_episodes or 16
     cfg = resolve_config(args)
-    check_wells_rows(cfg)  # the wells env's own options, checked before the run folder is written
     run_dir = Path(args.out or f"runs/{args.algo}_{cfg['env_id']}_s{args.seed}")
     if run_dir.is_dir() and any(run_dir.iterdir()):
         if not never_started(run_dir):

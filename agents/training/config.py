@@ -222,7 +222,7 @@ def resolve_env_mix(env_id: str, env_kwargs: dict[str, Any], n_envs: int, mix: d
             raise UsageError(f"env_mix: {part_id}: {', '.join(differ)} differ from env_kwargs: options of the agent (how it acts "
                              f"and what it observes) must be the same for every part; leave them out, the part takes env_kwargs'")
         kw = {**{k: env_kwargs[k] for k in AGENT_OPTIONS if k in env_kwargs}, **kw}
-        check_env_kwargs(part_id, kw)
+        check_env_kwargs(part_id, kw, f"env_mix: {part_id}: env_kwargs")
         out[part_id] = {"n_envs": part["n_envs"], "env_kwargs": plain(kw)}
     rest = n_envs - sum(p["n_envs"] for p in out.values())
     if mix and rest < 1:
@@ -341,12 +341,17 @@ def read_config_file(path: str | Path, env_id: str) -> dict[str, Any]:
     return dict(section)
 
 
-def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
-    """The env id is registered and its options (plus ``max_episode_steps``) make a valid env configuration."""
+def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any], what: str = "env_kwargs") -> None:
+    """The env id is registered and its options (plus ``max_episode_steps``) make a valid env
+    configuration; for ``DrillStringWells-v0`` its wells options too (a pool by number is not drawn).
+    ``what`` names the options in the message (``env_kwargs``, ``--eval-env-kwargs``, a part of ``env_mix``)."""
     import gymnasium as gym
 
     import drill_env  # noqa: F401
+    from drill_env.config import ConfigError
     from drill_env.envs.config import make_env_config
+    from drill_env.envs.wells_env import WELLS_OPTIONS, check_wells_env_kwargs
+    from drill_env.registration import WELLS_ENV_ID
 
     if env_id not in gym.registry:
         ids = [k for k in gym.registry if k.startswith("DrillString")]
@@ -354,21 +359,19 @@ def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> None:
     kw = dict(env_kwargs)
     mes = kw.pop("max_episode_steps", None)
     if mes is not None and (not isinstance(mes, int) or isinstance(mes, bool) or mes < 1):
-        raise UsageError(f"env_kwargs: max_episode_steps = {mes!r} must be a positive integer")
+        raise UsageError(f"{what}: max_episode_steps = {mes!r} must be a positive integer")
     kw.pop("render_mode", None)
-    from drill_env.envs.wells_env import WELLS_OPTIONS
-
     extra = [k for k in WELLS_OPTIONS if k in kw]
-    if extra and env_id != "DrillStringWells-v0":
-        raise UsageError(f"env_kwargs: {', '.join(extra)} are options of DrillStringWells-v0, not of {env_id}")
-    for k in WELLS_OPTIONS:  # checked when the env is built (a pool is drawn then)
-        kw.pop(k, None)
-    spec_kwargs = dict(gym.spec(env_id).kwargs)
-    spec_kwargs.update(kw)
+    if extra and env_id != WELLS_ENV_ID:
+        raise UsageError(f"{what}: {', '.join(extra)} are options of {WELLS_ENV_ID}, not of {env_id}")
+    spec_kwargs = {**dict(gym.spec(env_id).kwargs), **kw}
     try:
-        make_env_config(**spec_kwargs)
-    except Exception as exc:  # drill_env.ConfigError
-        raise UsageError(f"env_kwargs: {exc}") from None
+        if env_id == WELLS_ENV_ID:
+            check_wells_env_kwargs(spec_kwargs)
+        else:
+            make_env_config(**spec_kwargs)
+    except ConfigError as exc:
+        raise UsageError(f"{what}: {exc}") from None
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -407,7 +410,7 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         raise UsageError(f"--eval-env-kwargs: {', '.join(agent_side)}: options of the agent (how it acts and what it observes: "
                          f"{', '.join(AGENT_OPTIONS)}) cannot differ in the evaluation; set them in --env-kwargs, which both use")
     if eval_env_kwargs:
-        check_env_kwargs(env_id, {**env_kwargs, **eval_env_kwargs})
+        check_env_kwargs(env_id, {**env_kwargs, **eval_env_kwargs}, "--eval-env-kwargs")
     total = args.total_timesteps or section.pop("n_timesteps", None)
     section.pop("n_timesteps", None)
     if total is None:
