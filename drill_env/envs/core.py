@@ -167,9 +167,10 @@ class Physics:
         self.ep = ep
         # the well-context entries (drill_env.envs.spec, rows well_*): physical values and, scaled, the
         # X_CTX slots of the env state (constant per episode)
-        self.well_context = well_context(cfg)
+        # (one eigenvalue problem for both: the description's f1 is the context's)
+        self._description: dict[str, Any] = describe_config(cfg)
+        self.well_context = well_context(cfg, f1_hz=self._description["f1_hz"])
         self.context = np.array([self.well_context[k] / spec.observation(k).scale for k in K.CONTEXT_NAMES])
-        self._description: dict[str, Any] | None = None
         self.n_obs = len(observation_names(ecfg.downhole))
         self.dbuf_rows = nd + 1
         self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
@@ -196,8 +197,6 @@ class Physics:
 
     def description(self) -> dict[str, Any]:
         """:func:`drill_env.wells.describe_config` of the simulated configuration (computed once)."""
-        if self._description is None:
-            self._description = describe_config(self.cfg)
         return self._description
 
     def check_rock(self, epsilon_mpa: float) -> None:
