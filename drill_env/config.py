@@ -39,6 +39,7 @@ __all__ = [
     "TopDriveConfig",
     "NumericsConfig",
     "OperationConfig",
+    "WellboreConfig",
     "DrillConfig",
     "default_config",
     "load_config",
@@ -324,6 +325,82 @@ class OperationConfig(_Frozen):
     mud_density: float = Field(0.0, ge=0, description="mud density for buoyancy [kg/m^3] (0: none)")
 
 
+#: the most survey stations a well path may have
+MAX_STATIONS = 10_000
+#: how far the string's measured length may differ from the path's last station [m]
+LENGTH_TOLERANCE = 1e-6
+
+
+class WellboreConfig(_Frozen):
+    """The well path and the string–wall friction (soft-string contact, docs/DEVIATED.md).
+
+    ``stations`` is the survey: rows ``[measured depth m, inclination deg, azimuth deg]`` from the
+    rig (``MD = 0``) down, measured depths strictly increasing, interpolated by minimum curvature
+    (:mod:`drill_env.wellbore`). ``friction`` is the Coulomb friction factor string–wall, one
+    number or a ``[static, kinetic]`` pair with static >= kinetic. Absent (``wellbore: null``,
+    the default), the well is vertical and the string touches no wall.
+    """
+
+    friction: float | tuple[float, float] = Field(
+        0.3, description="Coulomb friction factor string-wall [-], 0 to 1, or a [static, kinetic] pair (static >= kinetic)")
+    stations: tuple[tuple[float, float, float], ...] = Field(
+        description="survey stations [measured depth m, inclination deg, azimuth deg], MD from 0, strictly increasing")
+
+    @field_validator("friction", mode="before")
+    @classmethod
+    def _friction(cls, v: Any) -> Any:
+        vals = list(v) if isinstance(v, (list, tuple)) else [v]
+        if len(vals) not in (1, 2):
+            raise ValueError(f"must be one friction factor or a [static, kinetic] pair; got {v!r} (valid range: 0 to 1)")
+        for x in vals:
+            if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+                raise ValueError(f"must be a number or a [static, kinetic] pair of numbers; got {v!r} (valid range: 0 to 1)")
+            if not (math.isfinite(x) and 0.0 <= x <= 1.0):
+                raise ValueError(f"friction factor {x!r} is out of range; got {v!r} (valid range: 0 <= friction <= 1)")
+        if len(vals) == 2:
+            if vals[0] < vals[1]:
+                raise ValueError(f"the static factor {vals[0]!r} is below the kinetic {vals[1]!r}; got {v!r} "
+                                 f"(valid range: 0 <= kinetic <= static <= 1)")
+            return (float(vals[0]), float(vals[1]))
+        return float(vals[0])
+
+    @field_validator("stations", mode="before")
+    @classmethod
+    def _stations(cls, v: Any) -> Any:
+        if not isinstance(v, (list, tuple)) or len(v) < 2:
+            raise ValueError(f"needs at least 2 stations [MD m, inclination deg, azimuth deg]; got {v!r}")
+        if len(v) > MAX_STATIONS:
+            raise ValueError(f"{len(v)} stations (valid range: 2 to {MAX_STATIONS})")
+        out = []
+        for i, row in enumerate(v):
+            if not isinstance(row, (list, tuple)) or len(row) != 3:
+                raise ValueError(f"station {i} = {row!r} must be [MD m, inclination deg, azimuth deg]")
+            for x in row:
+                if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)) or not math.isfinite(x):
+                    raise ValueError(f"station {i} = {row!r} must hold three finite numbers [MD m, inclination deg, azimuth deg]")
+            md, inc, azi = (float(x) for x in row)
+            if not 0.0 <= inc <= 180.0:
+                raise ValueError(f"station {i} inclination = {inc!r} deg (valid range: 0 <= inclination <= 180)")
+            if not 0.0 <= azi < 360.0:
+                raise ValueError(f"station {i} azimuth = {azi!r} deg (valid range: 0 <= azimuth < 360)")
+            if i == 0 and md != 0.0:
+                raise ValueError(f"station 0 measured depth = {md!r} m: the survey starts at the rig (valid: MD = 0)")
+            if i > 0 and md <= out[-1][0]:
+                raise ValueError(f"station {i} measured depth = {md!r} m does not exceed station {i - 1}'s "
+                                 f"{out[-1][0]!r} m (valid range: strictly increasing MD)")
+            out.append((md, inc, azi))
+        return tuple(out)
+
+    @property
+    def friction_static(self) -> float:
+        return self.friction[0] if isinstance(self.friction, tuple) else self.friction
+
+    @property
+    def friction_kinetic(self) -> float:
+        return self.friction[1] if isinstance(self.friction, tuple) else self.friction
+
+
+
 class DrillConfig(_Frozen):
     """A complete drilling system: string, material, bit, rock, damping, rig and numerics."""
 
@@ -336,6 +413,7 @@ class DrillConfig(_Frozen):
     top: TopDriveConfig = TopDriveConfig()
     numerics: NumericsConfig = NumericsConfig()
     operation: OperationConfig = OperationConfig()
+    wellbore: WellboreConfig | None = None
 
     @model_validator(mode="after")
     def _physics(self) -> DrillConfig:
@@ -380,6 +458,27 @@ class DrillConfig(_Frozen):
                 f"weight {weight / 1e3:.4g} kN, so the hook load would be negative "
                 f"(valid range: {wfs / 1e3:.4g} < wob_kn < {weight / 1e3:.4g})"
             )
+        if self.wellbore is not None:
+            md = self.wellbore.stations[-1][0]
+            L = self.string.length
+            if abs(md - L) > LENGTH_TOLERANCE * max(L, 1.0):
+                raise ValueError(
+                    f"the string's measured length {L:g} m (the sum of string.sections.*.length: "
+                    f"{' + '.join(f'{x.length:g}' for x in secs)}) does not match the well path's last station "
+                    f"wellbore.stations.{len(self.wellbore.stations) - 1} at MD = {md:g} m (valid: equal to within "
+                    f"{LENGTH_TOLERANCE:g} of the length; the bit is at the end of the path)"
+                )
+            if self.model != "fe":
+                raise ValueError(
+                    f"wellbore is given with model = {self.model!r}: the soft-string contact needs the finite-element "
+                    f"string (valid: model = 'fe', or no wellbore)"
+                )
+            if self.numerics.on_bounce == "stop":
+                raise ValueError(
+                    "numerics.on_bounce = 'stop' is given with a wellbore: a run that stops at a lift-off keeps the state "
+                    "before the step, which the wall friction's projection does not allow (valid: on_bounce = 'continue' "
+                    "with a wellbore)"
+                )
         # the explicit integrator's stability limit (computed from the assembled mesh)
         dt_crit = critical_time_step(self)
         limit = self.numerics.stability_safety * dt_crit
@@ -414,7 +513,10 @@ class DrillConfig(_Frozen):
         return sum(self.material.rho * s.area * s.length for s in self.string.sections) * self.g_eff
 
     def to_dict(self) -> dict[str, Any]:
-        return self.model_dump(mode="json")
+        d = self.model_dump(mode="json")
+        if d.get("wellbore") is None:
+            d.pop("wellbore", None)  # a vertical well dumps as it always did
+        return d
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.to_dict(), sort_keys=False)
@@ -543,6 +645,10 @@ def _set_mesh(section: dict[str, Any], key: str, value: Any) -> None:
     section[key] = value
 
 
+#: top-level sections a dump leaves out when they are absent (None): a vertical well has no wellbore
+_OPTIONAL_SECTIONS = ("wellbore",)
+
+
 def _merge(base: dict[str, Any], upd: Mapping[str, Any], prefix: str = "") -> None:
     for key, val in upd.items():
         if "." in key:
@@ -550,9 +656,9 @@ def _merge(base: dict[str, Any], upd: Mapping[str, Any], prefix: str = "") -> No
             continue
         if prefix + key in REMOVED_KEYS:
             raise ConfigError(removed_key_message(prefix + key, val))
-        if key not in base:
+        if key not in base and not (prefix == "" and key in _OPTIONAL_SECTIONS):
             raise ConfigError(f"unknown configuration key {prefix + key!r}")
-        if isinstance(val, Mapping) and isinstance(base[key], dict):
+        if isinstance(val, Mapping) and isinstance(base.get(key), dict):
             _merge(base[key], val, prefix + key + ".")
         else:
             base[key] = val

@@ -122,7 +122,15 @@ def build_model(cfg: DrillConfig, kind: str | None = None) -> DrillModel:
         mesh = build_mesh(cfg)
         ax = _fe_chain(mesh, m.E, m.rho, mesh.area, d.alpha_axial, d.beta_axial, cfg.g_eff)
         to = _fe_chain(mesh, m.G, m.rho, mesh.polar, d.alpha_torsional, d.beta_torsional, 0.0)
-        return DrillModel(cfg, "fe", ax, to, mesh.x, mesh.x, cfg.string_weight, top_inertia)
+        if cfg.wellbore is None:
+            return DrillModel(cfg, "fe", ax, to, mesh.x, mesh.x, cfg.string_weight, top_inertia)
+        # a deviated well: the axial chain carries the axial share of each node's buoyed weight, the
+        # rest presses the string on the wall (drill_env.wellbore.contact_rows)
+        from .wellbore import contact_rows
+
+        rows = contact_rows(cfg, mesh.x, ax.mass)
+        ax = Chain(mass=ax.mass, k=ax.k, c=ax.c, drag=ax.drag, force=ax.mass * cfg.g_eff * rows.cos_inc)
+        return DrillModel(cfg, "fe", ax, to, mesh.x, mesh.x, float(ax.force.sum()), top_inertia, {"contact": rows})
     if kind == "lumped":
         # RGD (2007): a rigid BHA of mass M_b and inertia I = I_b + I_p/3 (Rayleigh-Ritz, the
         # inertia behind t_*), hung from a torsional spring C_p; axially the hook load acts

@@ -88,15 +88,28 @@ P_DRIVE = 8  # top-drive speed loop: 0 plain PI on the set-point, 1 torque feedb
 P_FB_GAIN = 9  # torque-feedback gain [rad/s per N m] (speed command lowered by gain × high-passed surface torque)
 P_FB_TAU = 10  # time constant of the low-pass whose residual is the high-passed surface torque [s]
 P_STOP_ON_BOUNCE = 11  # 1: stop at the first lift-off (the paper's program), 0: drill on through it
-P_SIZE = 12
+P_WALL = 12  # 1: soft-string contact with the borehole wall (a deviated well; rows M_CX..M_RADIUS of the axial chain)
+P_MU_STATIC = 13  # string-wall friction factor at rest [-]
+P_MU_KINETIC = 14  # string-wall friction factor sliding [-]
+P_BLOCK = 15  # axial top boundary: 0 the hook load (a force, ctrl[2:4] in N), 1 the block velocity imposed (ctrl[2:4] in m/s, down positive)
+P_SIZE = 16
 
 # ---- model chains: ``axial`` and ``torsion`` are (M_ROWS, nodes) arrays, one row each -------
 M_MASS = 0  # node mass [kg] / inertia [kg m^2]; node 0 is the top, the last node the bit
 M_K = 1  # stiffness of element e, joining nodes e and e+1 [N/m] / [N m/rad]; last column 0 (unused)
 M_C = 2  # damping of element e [N s/m] / [N m s/rad]; last column 0 (unused)
 M_DRAG = 3  # node damping to ground [N s/m] / [N m s/rad]
-M_FORCE = 4  # constant nodal load (buoyed weight; none torsionally) [N] / [N m]
-M_ROWS = 5
+M_FORCE = 4  # constant nodal load (buoyed weight; its axial share in a deviated well; none torsionally) [N] / [N m]
+# soft-string contact (axial chain only; zero in the torsional chain and in a vertical well): the node's normal
+# force is |F c + g| with F the mean tension of its elements (drill_env.wellbore.contact_rows)
+M_CX = 5  # curvature vector c = t_{i+1/2} - t_{i-1/2}: north, east, down components [-]
+M_CY = 6
+M_CZ = 7
+M_GX = 8  # lateral buoyed weight of the node: north, east, down components [N]
+M_GY = 9
+M_GZ = 10
+M_RADIUS = 11  # contact radius r_o of the node [m]
+M_ROWS = 12
 
 # ---- scalars appended to the state -------------------------------------------------------
 S_T = 0  # time [s]
@@ -118,7 +131,8 @@ S_SP_HOOK = 15  # hook load at the end of the last call [N]
 S_T_LP = 16  # low-passed surface torque of the torque-feedback drive [N m]
 S_SURF_PENDING = 17  # depth the blades cut at grid point S_SURF_K, final once they leave its cell [m]
 S_SURF_SUM = 18  # sum of the rock surface's grid depths [m]: the hole bottom is S_SURF_SUM / grid points
-N_SCALARS = 19
+S_E_WALL = 19  # energy dissipated by string-wall friction [J]
+N_SCALARS = 20
 
 # ---- sampled output channels (columns of ``out``; :func:`_record` writes them) -----------
 CHANNELS = (
@@ -184,9 +198,12 @@ def state_size(n_axial: int, n_torsion: int) -> int:
     return 2 * n_axial + 2 * n_torsion + N_SCALARS
 
 
-def pack_chain(mass: np.ndarray, k: np.ndarray, c: np.ndarray, drag: np.ndarray, force: np.ndarray) -> np.ndarray:
+def pack_chain(mass: np.ndarray, k: np.ndarray, c: np.ndarray, drag: np.ndarray, force: np.ndarray,
+               contact=None) -> np.ndarray:
     """One chain of the model as the kernels read it: a C-contiguous (``M_ROWS``, nodes) array,
-    rows ``M_*``; the element rows ``k``, ``c`` (nodes − 1 values) end with an unused 0."""
+    rows ``M_*``; the element rows ``k``, ``c`` (nodes − 1 values) end with an unused 0. ``contact``
+    (a :class:`drill_env.wellbore.ContactRows`) fills the soft-string rows ``M_CX`` … ``M_RADIUS``;
+    without it they are 0."""
     n = mass.size
     if k.size != n - 1 or c.size != n - 1 or drag.size != n or force.size != n:
         raise ValueError(f"chain of {n} nodes needs {n - 1} element and {n} node values")
@@ -196,6 +213,12 @@ def pack_chain(mass: np.ndarray, k: np.ndarray, c: np.ndarray, drag: np.ndarray,
     arr[M_C, : n - 1] = c
     arr[M_DRAG] = drag
     arr[M_FORCE] = force
+    if contact is not None:
+        if contact.radius.size != n:
+            raise ValueError(f"chain of {n} nodes needs {n} contact values")
+        arr[M_CX : M_CZ + 1] = contact.curv
+        arr[M_GX : M_GZ + 1] = contact.lateral
+        arr[M_RADIUS] = contact.radius
     return arr
 
 
@@ -308,6 +331,81 @@ def _kick(v, dt_m, f, first):
     """Free velocities: ``v += dt/m f`` from node ``first`` on (the bit law comes after)."""
     for i in range(first, v.size):
         v[i] += dt_m[i] * f[i]
+
+
+@njit(cache=True)
+def _kick_wall(va, wt, ma, mt, ia, it, fa, ft, sa, cx, cy, cz, gx, gy, gz, rr, mu_s, mu_k, dt):
+    """Free velocities with the soft-string wall friction, one pass over the nodes (a deviated well).
+
+    Node 0 (the rig) gets its axial kick only. At every other node the wall's normal force is
+    ``N = |F c + g|`` (``F`` the mean tension of its elements at the start of the step, the bit
+    node's its one element's) and Coulomb friction of at most ``μ N`` opposes the contact point's
+    sliding velocity ``s = (v, r_o ω)``, implicitly: with the node's axial mass ``m`` and its
+    tangential mass ``I/r_o²``, the free velocity ``s_f`` is projected in closed form.
+
+    * Stick (``s⁺ = 0``) if the force that stops the node within the step,
+      ``√((m v_f)² + (I ω_f/r_o)²)/dt``, is at most ``μ N``, with ``μ`` the static factor for a node at
+      rest at the start of the step (``v = ω = 0`` exactly) and the kinetic one otherwise.
+    * Otherwise slip with the kinetic force ``μ_k N`` along ``s⁺``:
+      ``s⁺_k = s_f,k λ/(λ + a_k)`` with ``a_k = dt μ_k N/m_k`` and ``λ = |s⁺|`` the root of
+      ``Σ s_f,k²/(λ + a_k)² = 1`` (monotone and convex: Newton from the lower bound
+      ``max(0, |s_f| − max a_k)`` rises to it without overshoot).
+
+    Returns the friction's dissipation over the step, ``dt μ_k N |s⁺|`` summed over the nodes [J].
+
+    Not inlined: inlined, its loop slowed the vertical path (which never calls it) by a third on the
+    lumped model (22 000 against 33 000 times real time, ``benchmarks/bench_sim.py``); called, it
+    costs the vertical path nothing measurable."""
+    n = va.size
+    va[0] += ia[0] * fa[0]
+    e = 0.0
+    for i in range(1, n):
+        v0 = va[i]
+        w0 = wt[i]
+        vf = v0 + ia[i] * fa[i]
+        wf = w0 + it[i] * ft[i]
+        if i < n - 1:
+            F = 0.5 * (sa[i - 1] + sa[i])
+        else:
+            F = sa[i - 1]
+        nx = F * cx[i] + gx[i]
+        ny = F * cy[i] + gy[i]
+        nz = F * cz[i] + gz[i]
+        N = math.sqrt(nx * nx + ny * ny + nz * nz)
+        r = rr[i]
+        mu = mu_s if (v0 == 0.0 and w0 == 0.0) else mu_k
+        # stick if (m v_f/dt)² + (I ω_f/(r dt))² <= (μ N)², multiplied through by (r dt)² (no division)
+        pa = vf * r * ma[i]
+        pt = wf * mt[i]
+        lim = mu * N * r * dt
+        if pa * pa + pt * pt <= lim * lim:
+            va[i] = 0.0
+            wt[i] = 0.0
+            continue
+        fN = mu_k * N
+        a1 = ia[i] * fN
+        a2 = it[i] * fN * r * r
+        s1 = vf
+        s2 = r * wf
+        amax = a1 if a1 > a2 else a2
+        lam = math.sqrt(s1 * s1 + s2 * s2) - amax
+        if lam < 0.0:
+            lam = 0.0
+        for _ in range(60):
+            d1 = lam + a1
+            d2 = lam + a2
+            q1 = s1 * s1 / (d1 * d1)
+            q2 = s2 * s2 / (d2 * d2)
+            h = q1 + q2 - 1.0
+            dh = -2.0 * (q1 / d1 + q2 / d2)
+            step = -h / dh
+            lam += step
+            if step <= 1e-15 * (lam + amax):
+                break
+        va[i] = vf * (lam / (lam + a1))
+        wt[i] = wf * (lam / (lam + a2))
+        e += dt * fN * lam
+    return e
 
 
 @njit(cache=True, inline="always")
@@ -461,6 +559,15 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
     top = _top_params(p, mt[0])
     stop_on_bounce = p[P_STOP_ON_BOUNCE] > 0.0
     track = p[P_TRACK_ENERGY] > 0.0
+    wall = p[P_WALL] > 0.0
+    block = p[P_BLOCK] > 0.0
+    mu_s = p[P_MU_STATIC]
+    mu_k = p[P_MU_KINETIC]
+    cx, cy, cz = axial[M_CX], axial[M_CY], axial[M_CZ]
+    gx, gy, gz = axial[M_GX], axial[M_GY], axial[M_GZ]
+    rr = axial[M_RADIUS]
+    e_wall = 0.0
+    v_block = 0.0
     nb = law[0]
     blade = 2.0 * math.pi / nb
     ib = na - 1  # bit node, axial
@@ -488,6 +595,10 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         hook = ctrl[2] + (ctrl[3] - ctrl[2]) * frac
         # string forces at the start of the step; the hook load acts on the top node
         _chain_forces(ka, ca, dra, fa, ua, va, sa, fa_loc)
+        if block:
+            # the block's velocity is imposed (``hook`` holds it): the hook load is the reaction
+            v_block = hook
+            hook = fa_loc[0] - ma[0] * (v_block - va[0]) / dt
         fa_loc[0] -= hook
         _chain_forces(kt, ct, drt, ft, pt, wt, st, ft_loc)
         e_damp = _damping_power(ca, dra, va, ct, drt, wt) if track else 0.0
@@ -495,8 +606,13 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         w_top, t_mot, pi_int, t_lp = _top_boundary(top, sc[S_PI_INT], sc[S_T_LP], om_sp, t_surf, wt[0], ft_loc[0], mt[0], dt)
         backward = wt[jb] < 0.0
         # free velocities (the top node's comes from the top boundary), then the bit law
-        _kick(va, ia, fa_loc, 0)
-        _kick(wt, it, ft_loc, 1)
+        if wall:
+            e_wall = _kick_wall(va, wt, ma, mt, ia, it, fa_loc, ft_loc, sa, cx, cy, cz, gx, gy, gz, rr, mu_s, mu_k, dt)
+        else:
+            _kick(va, ia, fa_loc, 0)
+            _kick(wt, it, ft_loc, 1)
+        if block:
+            va[0] = v_block
         was_stuck = sc[S_STUCK] > 0.0
         u_b = ua[ib]
         phi_b = pt[jb]
@@ -527,6 +643,8 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
         detected = backward_detected(law, regime, T)
         if track:
             _energy_terms(sc, fa, ft, ua, va, pt, wt, dt, e_damp, t_mot, hook, u_top0, p_top0, u_b, phi_b, W, T)
+            if wall:
+                sc[S_E_WALL] += e_wall
         _accumulate(acc, ua, va, wt, was_stuck, sc[S_REGIME], regime, d, nb, W, T, t_surf, dt, hole, detected, was_detected)
         was_detected = detected
         sc[S_STUCK] = 1.0 if is_stuck(regime) else 0.0

@@ -297,6 +297,7 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
             "gravity_work": float(sc[ig.S_E_GRAV]),
             "damping": float(sc[ig.S_E_DAMP]),
             "bit": float(sc[ig.S_E_BIT]),
+            "wall": float(sc[ig.S_E_WALL]),  # string-wall friction (0 in a vertical well)
             "kinetic_change": e1["kinetic"] - e0["kinetic"],
             "strain_change": e1["strain"] - e0["strain"],
             "gravity_change": e1["gravity"] - e0["gravity"],

@@ -91,10 +91,15 @@ class DrillSystem:
         p[ig.P_DPHI] = self.dphi
         p[ig.P_STOP_ON_BOUNCE] = 1.0 if cfg.numerics.on_bounce == "stop" else 0.0
         p[ig.P_TRACK_ENERGY] = 1.0 if track_energy else 0.0
+        self.contact = self.model.extras.get("contact")  # soft-string rows of a deviated well, else None
+        if self.contact is not None:
+            p[ig.P_WALL] = 1.0
+            p[ig.P_MU_STATIC] = self.contact.mu_static
+            p[ig.P_MU_KINETIC] = self.contact.mu_kinetic
         self.p = p
         self.law_arr = self.law.array()
         # the model as the kernels read it (rows ig.M_*), shared by copies of this system
-        self.axial_arr = ig.pack_chain(ax.mass, ax.k, ax.c, ax.drag, ax.force)
+        self.axial_arr = ig.pack_chain(ax.mass, ax.k, ax.c, ax.drag, ax.force, self.contact)
         self.torsion_arr = ig.pack_chain(to.mass, to.k, to.c, to.drag, to.force)
         self.state = np.zeros(ig.state_size(self.na, self.nt))
         self.surface = np.zeros(self.surface_points)  # rock surface depth over one blade spacing [m]
@@ -139,8 +144,9 @@ class DrillSystem:
         The rock surface is the one steady drilling leaves ahead of the blades at the (perturbed)
         bit angle, so the depth of cut starts at ``d_0``.
         """
-        st = steady_state(self.model, wob, omega)
+        st = self._steady(wob, omega)
         self.steady = st
+        self.p[ig.P_BLOCK] = 0.0
         v = self.views
         v.ua[:] = st.u
         v.va[:] = st.rop
@@ -170,6 +176,75 @@ class DrillSystem:
             sc[ig.S_PI_INT] = st.surface_torque / self.ki if self.ki > 0 else 0.0
         ig.reset_acc(self.acc)
         return st
+
+    def _steady(self, wob: float, omega: float) -> SteadyState:
+        """Steady drilling: :func:`drill_env.fem.steady_state`, or in a deviated well the same bit
+        numbers with the string's deformation, hook load and surface torque held by the wall
+        friction (:func:`drill_env.wellbore.steady_motion`)."""
+        st = steady_state(self.model, wob, omega) if self.contact is None else None
+        if st is not None:
+            return st
+        import dataclasses
+
+        from .wellbore import steady_motion
+
+        # the bit's numbers of a vertical string of the same configuration (they do not depend on the path)
+        bit = steady_state(dataclasses.replace(self.model, axial=dataclasses.replace(
+            self.model.axial, force=self.model.axial.mass * self.cfg.g_eff)), wob, omega)
+        sm = steady_motion(self.model.axial, self.model.torsion, self.contact, bit.rop, omega, wob, bit.tob)
+        if sm.hook_load < 0:
+            raise ValueError(
+                f"wob = {wob / 1e3:.4g} kN exceeds what the string's axial weight less the wall's drag delivers in this "
+                f"well: the hook load would be {sm.hook_load / 1e3:.4g} kN (valid: a hook load >= 0; lower the weight on bit)"
+            )
+        return dataclasses.replace(bit, hook_load=sm.hook_load, surface_torque=sm.surface_torque, u=sm.u, phi=sm.phi)
+
+    def reset_off_bottom(self, omega: float, block_velocity: float | None = None, clearance: float = 1000.0,
+                         perturbation: float = 0.0):
+        """The bit clear of the rock by ``clearance`` [m] (a flat rock surface far below: the bit never
+        touches it), the string turning at ``omega`` [rad/s] and, with ``block_velocity`` [m/s, down
+        positive], the block moving at that speed (pick-up < 0, slack-off > 0; then the block's
+        velocity is imposed, ``P_BLOCK``, and :meth:`advance`'s ``hook`` is that velocity). Without it,
+        the hook holds the string with the steady hook load. Starts from the steady motion: each
+        node sliding with the kinetic wall friction (:func:`drill_env.wellbore.steady_motion`), or in
+        a vertical well the string hanging free. Returns that
+        :class:`~drill_env.wellbore.SteadyMotion`."""
+        from .wellbore import steady_motion
+
+        if self.cfg.model != "fe":
+            raise ValueError("reset_off_bottom needs the finite-element model (model = 'fe')")
+        v = 0.0 if block_velocity is None else float(block_velocity)
+        if self.contact is None:
+            from .wellbore import ContactRows, Path3D
+
+            n = self.na
+            z = np.zeros(n)
+            rows = ContactRows(z, np.zeros((3, n)), np.zeros((3, n)), z, 0.0, 0.0, Path3D(z[:1], z[:1], z[:1], z[:0]))
+        else:
+            rows = self.contact
+        sm = steady_motion(self.model.axial, self.model.torsion, rows, v, omega)
+        vw = self.views
+        vw.ua[:] = sm.u
+        vw.va[:] = v
+        offset = 2 * math.pi * math.ceil((abs(sm.phi[-1]) + abs(perturbation) + 4 * math.pi) / (2 * math.pi))
+        vw.pt[:] = sm.phi + offset + perturbation * self.mode_shape
+        vw.wt[:] = omega
+        sc = vw.sc
+        sc[:] = 0.0
+        self.surface[:] = vw.ua[-1] + clearance
+        sc[ig.S_SURF_K] = math.floor(vw.pt[-1] / self.dphi)
+        sc[ig.S_SURF_PENDING] = self.surface[0]
+        self.sync_hole_depth()
+        sc[ig.S_REGIME] = 4.0  # off bottom (bit_rock.BOUNCE)
+        sc[ig.S_SP_OMEGA] = omega
+        sc[ig.S_SP_HOOK] = sm.hook_load if block_velocity is None else v
+        sc[ig.S_T_LP] = sm.surface_torque
+        if self.cfg.top.mode == "top_drive":
+            sc[ig.S_PI_INT] = sm.surface_torque / self.ki if self.ki > 0 else 0.0
+        self.p[ig.P_BLOCK] = 0.0 if block_velocity is None else 1.0
+        self.steady = None
+        ig.reset_acc(self.acc)
+        return sm
 
     # ------------------------------------------------------------------ scenario changes
     def set_rock(self, **rock: float) -> None:
@@ -240,6 +315,11 @@ class DrillSystem:
         strain = 0.5 * float(np.sum(ax.k * np.diff(v.ua) ** 2) + np.sum(to.k * np.diff(v.pt) ** 2))
         grav = -float(np.sum(ax.force * v.ua))
         return {"kinetic": kin, "strain": strain, "gravity": grav}
+
+    @property
+    def wall_energy(self) -> float:
+        """Energy dissipated by the string–wall friction so far [J] (with ``track_energy``)."""
+        return float(self.scalars[ig.S_E_WALL])
 
 
 _EMPTY_OUT = np.zeros((0, ig.N_CHANNELS))

@@ -87,6 +87,37 @@ def test_energy_balance_with_the_top_drive(paper):
     assert abs(supplied - used) < 0.05 * e["damping"]  # measured: 3.1e-5 of the rig work, 1.2 % of damping
 
 
+def test_energy_balance_with_wall_friction():
+    # a horizontal well (2.5 km, a 1.4 km lateral) off bottom, static friction 0.35 above kinetic 0.25: the
+    # rig starts from rest, the string winds up, breaks free and sticks again. The balance gains the
+    # wall friction's dissipation (the kinetic friction times the end-of-step sliding speed, each step)
+    # and still closes; the residual is first order, like the bit's.
+    from drill_env import integrator as ig
+    from drill_env.system import DrillSystem
+
+    stations = [[0, 0, 0], [500, 0, 0], [1100, 90, 0], [2500, 90, 0]]
+    string = {"sections": [
+        {"name": "drill_pipe", "length": 2300.0, "r_outer": 0.0635, "r_inner": 0.054, "element_length": 20.0},
+        {"name": "bha", "length": 200.0, "r_outer": 0.0762, "r_inner": 0.0286, "element_length": 20.0}]}
+    res = {}
+    for dt in (2e-3, 1e-3):
+        cfg = make_config(wellbore={"friction": [0.35, 0.25], "stations": stations}, string=string, numerics={"dt": dt})
+        s = DrillSystem(cfg, track_energy=True)
+        hang = s.reset_off_bottom(0.0)
+        e0 = s.mechanical_energy()
+        om = 20 * 2 * math.pi / 60
+        s.advance(int(round(1 / dt)), om, hang.hook_load, omega_sp_start=0.0)
+        s.advance(int(round(60 / dt)), om, hang.hook_load)
+        sc, e1 = s.scalars, s.mechanical_energy()
+        supplied = sc[ig.S_E_RIG] + sc[ig.S_E_HOOK] + sc[ig.S_E_GRAV]
+        used = (e1["kinetic"] - e0["kinetic"]) + (e1["strain"] - e0["strain"]) + sc[ig.S_E_DAMP] + sc[ig.S_E_BIT] + s.wall_energy
+        res[dt] = (supplied - used, sc[ig.S_E_RIG], s.wall_energy)
+    resid, rig, wall = res[2e-3]
+    assert wall > 0.9 * rig  # the wall takes most of the rig's work (measured: 91.2 %)
+    assert abs(resid) < 1e-4 * rig  # measured: 1.70e-5 at 2 ms, 8.5e-6 at 1 ms
+    assert abs(res[1e-3][0]) < 0.6 * abs(resid)
+
+
 # ------------------------------------------------------------------------------------------
 # the paper case and its trends
 # ------------------------------------------------------------------------------------------

@@ -1,0 +1,150 @@
+"""Soft-string torque and drag (Johancsik, Friesen & Dawson 1984), integrated as an ODE.
+
+A pure function, independent of the finite-element model: the reference the tests compare the
+dynamic model with (docs/DEVIATED.md). The string lies on the wall along its whole length and
+carries tension ``F(s)`` and torque ``T(s)`` (``s``: measured depth from the rig). Equilibrium of
+a string element of a path with unit tangent ``t(s)``, buoyed weight ``w`` per length (``e_z``
+down) and wall force per length ``q`` reads ``d(F t)/ds + w e_z + q = 0``, so
+
+    N  = | F t'(s) + w (e_z − (e_z·t) t) |        (contact force per length, both planes at once)
+    dF/ds = −w t_z + μ N a                          (a: axial share of the sliding direction)
+    dT/ds = −μ N r_o b                              (b: tangential share, a² + b² = 1)
+
+With the string sliding at axial speed ``v`` (down positive) and turning at ``ω``, friction
+opposes the contact point's velocity ``(v, r_o ω)``: ``a = v/√(v² + r_o² ω²)``,
+``b = r_o ω/√(…)``. Pick-up (``v < 0``, no rotation): ``a = −1``; slack-off: ``a = +1``; rotating
+off bottom (``v = 0``): ``a = 0``, ``b = 1``. Johancsik's two-plane form is the same ``N`` written
+in inclination and azimuth components: ``N = √((F Δα sin θ)² + (F Δθ − w ΔL sin θ)²)/ΔL`` (the
+sign of the second term: tension pulls a build section towards the high side, weight to the low
+side).
+
+The path is the minimum-curvature interpolation of the survey, evaluated exactly on each arc
+(tangent and its derivative in closed form); the ODE is integrated from the bit (``F = −W_bit``,
+``T = T_bit``) up to the rig with an adaptive Runge–Kutta method (``scipy.integrate.solve_ivp``,
+DOP853) restarted at every station and section joint.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+__all__ = ["TorqueDrag", "torque_drag"]
+
+
+@dataclass(frozen=True)
+class TorqueDrag:
+    """Tension and torque along the string (``s`` from the rig)."""
+
+    s: np.ndarray  # measured depth [m]
+    tension: np.ndarray  # F(s), tension positive [N]
+    torque: np.ndarray  # T(s) carried by the string [N m]
+    normal: np.ndarray  # contact force per length N(s) [N/m]
+
+    @property
+    def hook_load(self) -> float:
+        """Tension at the rig [N]."""
+        return float(self.tension[0])
+
+    @property
+    def surface_torque(self) -> float:
+        """Torque at the rig [N m]."""
+        return float(self.torque[0])
+
+
+def _unit(inc: float, azi: float) -> np.ndarray:
+    th, al = math.radians(inc), math.radians(azi)
+    return np.array([math.sin(th) * math.cos(al), math.sin(th) * math.sin(al), math.cos(th)])
+
+
+def torque_drag(
+    stations: Sequence[Sequence[float]],
+    sections: Sequence[tuple[float, float, float]],
+    friction: float,
+    axial_speed: float = 0.0,
+    rotary_speed: float = 0.0,
+    bit_force: float = 0.0,
+    bit_torque: float = 0.0,
+    points: int = 20,
+    rtol: float = 1e-10,
+) -> TorqueDrag:
+    """Soft-string tension and torque along the string.
+
+    stations: survey rows ``[MD m, inclination deg, azimuth deg]`` from ``MD = 0``.
+    sections: ``(length m, buoyed weight per length N/m, contact radius m)`` from the rig down;
+        their lengths add up to the last station's MD.
+    friction: Coulomb friction factor μ.
+    axial_speed, rotary_speed: the string's sliding velocity (down positive [m/s], [rad/s]) that
+        sets the direction friction opposes; both 0 means no friction at all (a string at rest
+        with no direction: use the limits of pick-up and slack-off).
+    bit_force: the weight on bit W (compression at the bit: ``F(L) = −W``) [N].
+    bit_torque: the torque on bit [N m].
+    points: output points per arc or section piece.
+    """
+    st = np.asarray(stations, dtype=float)
+    secs = [(float(a), float(b), float(c)) for a, b, c in sections]
+    L = sum(s[0] for s in secs)
+    if abs(L - st[-1, 0]) > 1e-6 * max(L, 1.0):
+        raise ValueError(f"the sections' length {L:g} m does not match the last station's MD {st[-1, 0]:g} m")
+    # breakpoints: stations and section joints
+    joints = np.cumsum([0.0] + [s[0] for s in secs])
+    cuts = np.unique(np.concatenate([st[:, 0], joints]))
+    tans = [_unit(inc, azi) for _, inc, azi in st]
+
+    def arc(s: float):
+        j = min(max(int(np.searchsorted(st[:, 0], s, side="right")) - 1, 0), st.shape[0] - 2)
+        t1, t2 = tans[j], tans[j + 1]
+        dL = st[j + 1, 0] - st[j, 0]
+        b = math.acos(max(-1.0, min(1.0, float(np.dot(t1, t2)))))
+        f = (s - st[j, 0]) / dL
+        if b < 1e-12:
+            return t1.copy(), np.zeros(3)
+        sb = math.sin(b)
+        t = (math.sin((1 - f) * b) * t1 + math.sin(f * b) * t2) / sb
+        dt = (b / dL) * (-math.cos((1 - f) * b) * t1 + math.cos(f * b) * t2) / sb
+        return t, dt
+
+    def section(s: float):
+        k = min(max(int(np.searchsorted(joints, s, side="right")) - 1, 0), len(secs) - 1)
+        return secs[k]
+
+    vs, ws = float(axial_speed), float(rotary_speed)
+    ez = np.array([0.0, 0.0, 1.0])
+
+    def normal(s: float, F: float, w: float) -> tuple[float, np.ndarray]:
+        t, dt = arc(s)
+        n = F * dt + w * (ez - t[2] * t)
+        return float(np.linalg.norm(n)), t
+
+    def rhs(s, y, mid):
+        F = y[0]
+        _, w, r = section(mid)
+        N, t = normal(s, F, w)
+        sl = math.hypot(vs, r * ws)
+        a = vs / sl if sl > 0 else 0.0
+        b = r * ws / sl if sl > 0 else 0.0
+        mu = friction if sl > 0 else 0.0
+        return [-w * t[2] + mu * N * a, -mu * N * r * b]
+
+    y = np.array([-float(bit_force), float(bit_torque)])
+    S, Fs, Ts, Ns = [], [], [], []
+    for hi, lo in zip(cuts[::-1][:-1], cuts[::-1][1:]):
+        mid = 0.5 * (hi + lo)
+        sol = solve_ivp(rhs, (hi, lo), y, method="DOP853", rtol=rtol, atol=1e-9, args=(mid,),
+                        t_eval=np.linspace(hi, lo, points))
+        if not sol.success:
+            raise RuntimeError(f"soft-string integration failed on [{lo:g}, {hi:g}] m: {sol.message}")
+        y = sol.y[:, -1]
+        S.append(sol.t)
+        Fs.append(sol.y[0])
+        Ts.append(sol.y[1])
+        _, w, _ = section(mid)
+        Ns.append(np.array([normal(s, F, w)[0] for s, F in zip(sol.t, sol.y[0])]))
+    s = np.concatenate(S)[::-1]
+    order = np.argsort(s, kind="stable")
+    return TorqueDrag(s[order], np.concatenate(Fs)[::-1][order], np.concatenate(Ts)[::-1][order],
+                      np.concatenate(Ns)[::-1][order])

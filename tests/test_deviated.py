@@ -1,0 +1,243 @@
+"""Deviated wells (docs/DEVIATED.md): the well path and its configuration, minimum curvature, the
+soft-string torque-and-drag reference against closed forms, and the dynamic model's wall contact
+against that reference (steady off-bottom torque, pick-up and slack-off hook loads, rotation
+reducing drag, stick without chattering), plus the vertical path unchanged bit for bit."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drill_env import integrator as ig
+from drill_env.config import ConfigError, default_config, make_config
+from drill_env.system import DrillSystem
+from drill_env.torque_drag import torque_drag
+from drill_env.wellbore import min_curvature
+
+DATA = Path(__file__).parent / "data"
+BUILD_HOLD = [[0, 0, 0], [400, 0, 0], [1000, 60, 30], [1200, 60, 30]]  # the paper string's 1200 m
+HORIZONTAL = [[0, 0, 0], [500, 0, 0], [1100, 90, 0], [2500, 90, 0]]
+LONG_STRING = {"sections": [
+    {"name": "drill_pipe", "length": 2300.0, "r_outer": 0.0635, "r_inner": 0.054, "element_length": 20.0},
+    {"name": "bha", "length": 200.0, "r_outer": 0.0762, "r_inner": 0.0286, "element_length": 20.0}]}
+RPM60 = 2 * math.pi
+
+
+def sections(cfg):
+    """The reference's sections: length, buoyed weight per length, contact radius."""
+    return [(s.length, cfg.material.rho * s.area * cfg.g_eff, s.r_outer) for s in cfg.string.sections]
+
+
+# ------------------------------------------------------------------------------------------
+# absent = vertical, bit for bit
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("explicit_none", [False, True])
+def test_vertical_runs_are_bit_for_bit_those_of_the_code_before_the_well_path(explicit_none):
+    # tests/data/vertical_reference.npz was recorded by tests/data/make_vertical_reference.py with the
+    # code of the commit before the wellbore section existed
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_ref", DATA / "make_vertical_reference.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    ref = np.load(DATA / "vertical_reference.npz")
+    assert tuple(ref["channels"]) == ig.CHANNELS
+    if explicit_none:
+        assert make_config(wellbore=None) == default_config()
+    for name in mod.CASES:
+        out, state, surf = mod.run_case(name)
+        np.testing.assert_array_equal(out, ref[f"{name}_out"], err_msg=name)
+        np.testing.assert_array_equal(state, ref[f"{name}_state"], err_msg=name)
+        np.testing.assert_array_equal(surf, ref[f"{name}_surface"], err_msg=name)
+
+
+def test_a_vertical_configuration_dumps_as_before_and_a_deviated_one_round_trips():
+    assert "wellbore" not in default_config().to_dict()
+    cfg = make_config(wellbore={"friction": [0.35, 0.25], "stations": BUILD_HOLD})
+    d = cfg.to_dict()
+    assert d["wellbore"]["friction"] == [0.35, 0.25]
+    assert make_config(d) == cfg
+    assert cfg.wellbore.friction_static == 0.35 and cfg.wellbore.friction_kinetic == 0.25
+    one = make_config(wellbore={"friction": 0.2, "stations": BUILD_HOLD}).wellbore
+    assert one.friction_static == one.friction_kinetic == 0.2
+    # a vertical survey gives the vertical model's gravity and no contact
+    s = DrillSystem(make_config(wellbore={"friction": 0.3, "stations": [[0, 0, 0], [1200, 0, 0]]}))
+    np.testing.assert_array_equal(s.model.axial.force, DrillSystem(default_config()).model.axial.force)
+    assert not np.any(s.axial_arr[ig.M_CX : ig.M_GZ + 1])
+
+
+@pytest.mark.parametrize("wellbore, msg", [
+    ({"friction": 1.5, "stations": BUILD_HOLD}, r"wellbore\.friction.*1\.5.*0 <= friction <= 1"),
+    ({"friction": -0.1, "stations": BUILD_HOLD}, r"wellbore\.friction.*-0\.1"),
+    ({"friction": [0.2, 0.3], "stations": BUILD_HOLD}, r"wellbore\.friction.*static.*0\.2.*below the kinetic.*0\.3"),
+    ({"friction": [0.3, 0.2, 0.1], "stations": BUILD_HOLD}, r"wellbore\.friction.*pair"),
+    ({"friction": "high", "stations": BUILD_HOLD}, r"wellbore\.friction.*'high'"),
+    ({"friction": 0.3, "stations": [[0, 0, 0]]}, r"wellbore\.stations.*at least 2"),
+    ({"friction": 0.3, "stations": [[10, 0, 0], [1200, 0, 0]]}, r"wellbore\.stations.*station 0.*10.*MD = 0"),
+    ({"friction": 0.3, "stations": [[0, 0, 0], [600, 0, 0], [600, 10, 0], [1200, 10, 0]]},
+     r"wellbore\.stations.*station 2.*600.*strictly increasing"),
+    ({"friction": 0.3, "stations": [[0, 0, 0], [1200, 190, 0]]}, r"station 1 inclination = 190.*0 <= inclination <= 180"),
+    ({"friction": 0.3, "stations": [[0, 0, 0], [1200, 10, 360]]}, r"station 1 azimuth = 360.*0 <= azimuth < 360"),
+    ({"friction": 0.3, "stations": [[0, 0, 0], [1200, float("nan"), 0]]}, r"station 1.*finite"),
+    ({"friction": 0.3, "stations": [[0, 0], [1200, 0]]}, r"station 0.*\[MD m, inclination deg, azimuth deg\]"),
+    ({"stations": BUILD_HOLD, "bogus": 1}, r"unknown configuration key|bogus"),
+])
+def test_bad_wellbore_input_is_refused_naming_the_field(wellbore, msg):
+    with pytest.raises(ConfigError, match=msg):
+        make_config(wellbore=wellbore)
+
+
+def test_the_string_must_end_at_the_last_station():
+    with pytest.raises(ConfigError, match=r"measured length 1200 m.*string\.sections.*1000 \+ 200.*wellbore\.stations\.2 at "
+                                          r"MD = 1500 m"):
+        make_config(wellbore={"friction": 0.3, "stations": [[0, 0, 0], [600, 0, 0], [1500, 40, 0]]})
+    with pytest.raises(ConfigError, match=r"model = 'lumped'.*finite-element"):
+        make_config(model="lumped", wellbore={"friction": 0.3, "stations": BUILD_HOLD})
+    with pytest.raises(ConfigError, match=r"on_bounce = 'stop'.*wellbore"):
+        make_config(numerics={"on_bounce": "stop"}, wellbore={"friction": 0.3, "stations": BUILD_HOLD})
+
+
+# ------------------------------------------------------------------------------------------
+# minimum curvature
+# ------------------------------------------------------------------------------------------
+def test_minimum_curvature_is_exact_on_a_circular_arc():
+    # a 90° build over 600 m: a quarter circle of radius R = 600/(π/2)
+    R = 600 / (math.pi / 2)
+    p = min_curvature([[0, 0, 0], [600, 90, 0]])
+    np.testing.assert_allclose(p.pos[-1], [R, 0, R], rtol=1e-12)
+    md = np.linspace(0, 600, 13)
+    pos, t = p.at(md)
+    a = md / R
+    np.testing.assert_allclose(pos[:, 0], R * (1 - np.cos(a)), atol=1e-9)
+    np.testing.assert_allclose(pos[:, 2], R * np.sin(a), atol=1e-9)
+    np.testing.assert_allclose(t[:, 0], np.sin(a), atol=1e-12)
+    np.testing.assert_allclose(p.inclination(md), np.degrees(a), atol=1e-9)
+
+
+def test_minimum_curvature_in_three_dimensions_keeps_the_station_tangents_and_the_arc_length():
+    st = [[0, 0, 0], [500, 0, 0], [1200, 50, 40], [2000, 70, 120], [2600, 88, 170]]
+    p = min_curvature(st)
+    pos, t = p.at(p.md)
+    np.testing.assert_allclose(pos, p.pos, atol=1e-9)
+    np.testing.assert_allclose(t, p.t, atol=1e-12)
+    # a fine chord sum is the measured depth (the path is parametrised by arc length)
+    md = np.linspace(0, 2600, 26001)
+    pos, _ = p.at(md)
+    assert np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)) == pytest.approx(2600, rel=1e-7)
+
+
+# ------------------------------------------------------------------------------------------
+# the soft-string reference against closed forms
+# ------------------------------------------------------------------------------------------
+def test_soft_string_reference_against_closed_forms():
+    w, r, mu = 300.0, 0.06, 0.3
+    # vertical: F = w L, no torque
+    v = torque_drag([[0, 0, 0], [1000, 0, 0]], [(1000, w, r)], mu, rotary_speed=1.0)
+    assert v.hook_load == pytest.approx(w * 1000, rel=1e-12) and v.surface_torque == 0.0
+    # a straight slant at 60°: pick-up w L (cos θ + μ sin θ), slack-off w L (cos θ − μ sin θ),
+    # rotating w L cos θ with torque μ r w L sin θ
+    th = math.radians(60)
+    slant = [[0, 60, 0], [1000, 60, 0]]
+    assert torque_drag(slant, [(1000, w, r)], mu, axial_speed=-1).hook_load == pytest.approx(
+        w * 1000 * (math.cos(th) + mu * math.sin(th)), rel=1e-10)
+    assert torque_drag(slant, [(1000, w, r)], mu, axial_speed=1).hook_load == pytest.approx(
+        w * 1000 * (math.cos(th) - mu * math.sin(th)), rel=1e-10)
+    rot = torque_drag(slant, [(1000, w, r)], mu, rotary_speed=1)
+    assert rot.hook_load == pytest.approx(w * 1000 * math.cos(th), rel=1e-10)
+    assert rot.surface_torque == pytest.approx(mu * r * w * 1000 * math.sin(th), rel=1e-10)
+    # the capstan: a weightless string over a 90° bend, F_top = F_bit exp(μ π/2)
+    cap = torque_drag([[0, 0, 0], [500, 90, 0]], [(500, 0.0, r)], mu, axial_speed=-1, bit_force=-1e5)
+    assert cap.hook_load == pytest.approx(1e5 * math.exp(mu * math.pi / 2), rel=1e-9)
+    # a bend in azimuth only (horizontal, 90° turn) is the same capstan
+    turn = torque_drag([[0, 90, 0], [500, 90, 90]], [(500, 0.0, r)], mu, axial_speed=-1, bit_force=-1e5)
+    assert turn.hook_load == pytest.approx(1e5 * math.exp(mu * math.pi / 2), rel=1e-9)
+
+
+# ------------------------------------------------------------------------------------------
+# the dynamic model against the reference
+# ------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def build_hold():
+    return make_config(wellbore={"friction": 0.3, "stations": BUILD_HOLD})
+
+
+def test_steady_motions_are_held_by_the_kernel_and_match_the_reference(build_hold):
+    cfg = build_hold
+    for v, om in ((0.0, RPM60), (-0.3, 0.0), (0.3, 0.0), (0.3, RPM60)):
+        s = DrillSystem(cfg)
+        sm = s.reset_off_bottom(om, block_velocity=None if v == 0 else v)
+        out = np.zeros((10, ig.N_CHANNELS))
+        s.advance(5000, om, sm.hook_load if v == 0 else v, out=out, out_every=500)
+        # the kernel holds the node-by-node equilibrium it started from (10 s)
+        np.testing.assert_allclose(out[:, ig.C["surface_torque"]], sm.surface_torque, rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(out[:, ig.C["hook_load"]], sm.hook_load, rtol=1e-9)
+        np.testing.assert_allclose(out[:, ig.C["bit_velocity"]], v, atol=1e-9)
+        ref = torque_drag(BUILD_HOLD, sections(cfg), 0.3, axial_speed=v, rotary_speed=om)
+        # measured: rotating torque 7067.3 vs 7065.0 N m, hook 369.62 vs 369.64 kN; pick-up 493.94 vs
+        # 494.68 kN; slack-off 283.83 vs 283.85 kN (58 elements)
+        assert sm.hook_load == pytest.approx(ref.hook_load, rel=2e-3)
+        assert sm.surface_torque == pytest.approx(ref.surface_torque, rel=2e-3, abs=1e-6)
+
+
+def test_off_bottom_torque_and_trip_loads_from_rest_settle_on_the_reference(build_hold):
+    # from a string hanging at rest: the rig ramped to 60 rpm, or the block to ±0.3 m/s, in 1 s;
+    # the means over the last 20 s of a 40 s run (the torsional and axial waves ring: β is tiny)
+    cfg = build_hold
+    cases = (("rotating", 0.0, RPM60, "surface_torque"), ("pick-up", -0.3, 0.0, "hook_load"),
+             ("slack-off", 0.3, 0.0, "hook_load"))
+    for name, v, om, channel in cases:
+        s = DrillSystem(cfg)
+        hang = s.reset_off_bottom(0.0, block_velocity=None if v == 0 else 0.0)
+        ctrl = hang.hook_load if v == 0 else v
+        s.advance(500, om, ctrl, omega_sp_start=0.0, hook_start=hang.hook_load if v == 0 else 0.0)
+        out = np.zeros((4000, ig.N_CHANNELS))
+        s.advance(20000, om, ctrl, out=out, out_every=5)
+        ref = torque_drag(BUILD_HOLD, sections(cfg), 0.3, axial_speed=v, rotary_speed=om)
+        want = ref.surface_torque if channel == "surface_torque" else ref.hook_load
+        got = out[-2000:, ig.C[channel]].mean()
+        # measured: 7072.5 vs 7065.0 N m (0.11 %), 495.03 vs 494.68 kN (0.07 %), 283.81 vs 283.85 kN (0.01 %)
+        assert got == pytest.approx(want, rel=0.01), name
+
+
+def test_rotation_reduces_the_axial_drag(build_hold):
+    cfg = build_hold
+    rot = torque_drag(BUILD_HOLD, sections(cfg), 0.3, rotary_speed=RPM60).hook_load
+    drags = []
+    for rpm in (0.0, 60.0, 240.0):
+        om = rpm * 2 * math.pi / 60
+        s = DrillSystem(cfg)
+        sm = s.reset_off_bottom(om, block_velocity=0.3)
+        out = np.zeros((10, ig.N_CHANNELS))
+        s.advance(2500, om, 0.3, out=out, out_every=250)
+        ref = torque_drag(BUILD_HOLD, sections(cfg), 0.3, axial_speed=0.3, rotary_speed=om)
+        assert out[-1, ig.C["hook_load"]] == pytest.approx(ref.hook_load, rel=2e-3)
+        drags.append(rot - out[-1, ig.C["hook_load"]])
+        assert sm.surface_torque == pytest.approx(ref.surface_torque, rel=2e-3, abs=1e-6)
+    # slack-off at 0.3 m/s: the drag (rotating hook load less the slack-off one) is 85.8 kN without
+    # rotation, 49.6 kN at 60 rpm (r_o ω = 0.40 m/s) and 15.7 kN at 240 rpm (the reference's numbers)
+    assert drags[0] > 1.5 * drags[1] > 0 and drags[1] > 3 * drags[2] > 0
+
+
+def test_stick_at_the_wall_is_exact_without_chattering():
+    # horizontal well, static 0.35 > kinetic 0.25: the rig started from rest at 20 rpm winds the string
+    # up; the bit breaks free, stops and sticks again; while stuck its speed is exactly 0, never negative
+    cfg = make_config(wellbore={"friction": [0.35, 0.25], "stations": HORIZONTAL}, string=LONG_STRING, numerics={"dt": 2e-3})
+    s = DrillSystem(cfg)
+    hang = s.reset_off_bottom(0.0)
+    om = 20 * 2 * math.pi / 60
+    out = np.zeros((30500, ig.N_CHANNELS))
+    s.advance(500, om, hang.hook_load, omega_sp_start=0.0, out=out, out_every=1)  # the rig ramped up in 1 s
+    s.advance(30000, om, hang.hook_load, out=out[500:], out_every=1)
+    b = out[:, ig.C["bit_omega"]]
+    stuck = b == 0.0
+    assert b.min() == 0.0  # never turns backwards
+    # measured: stuck from the start to 11.5 s (the string winds up against the static friction), then
+    # sticks again at 27.2, 31.0, 35.2, 39.0 and 43.4 s for 0.3-0.7 s (a cycle of about 4 s; later
+    # less often: 63.3 and 79.4 s in a longer run)
+    edges = np.flatnonzero(np.diff(stuck.astype(np.int64))) + 1
+    assert stuck[0] and edges.size >= 5
+    # no alternation of stick and slip at the step scale: every phase lasts at least 100 steps (measured: 130)
+    assert np.diff(edges).min() >= 100
