@@ -152,6 +152,9 @@ def simulate(
     track_energy: bool = False,
     on_bounce: str | None = None,
     backward_rotation: str | None = None,
+    off_bottom: bool = False,
+    block_speed: float | None = None,
+    from_rest: bool = False,
 ) -> SimulationResult:
     """Run the drillstring at constant controls and return the sampled time series.
 
@@ -173,6 +176,13 @@ def simulate(
     backward_rotation: ``"allowed"`` (a bit at rest under a torque below the friction band turns
         backwards) or ``"hindered"`` (it stays at rest, as the paper assumes, and the instants are
         reported); default ``config.bit.backward_rotation``.
+    off_bottom: the bit clear of the rock (a flat rock surface 1 km below it), the hook holding the
+        string with the load of its steady rotation, the rig turning at ``rpm`` (docs/DEVIATED.md).
+    block_speed: pick-up (< 0) or slack-off (> 0) [m/s, down positive]: the block moves at this speed,
+        the bit off bottom, the string turning at ``rpm`` only if ``rpm`` is given (else not at all);
+        the hook load is the block's reaction.
+    from_rest: off bottom or tripping, start from the string hanging at rest and ramp the rig speed
+        (and the block speed) up over the first second, instead of starting in the steady motion.
 
     ``result.summary`` holds figures over the whole run counted at every integration step:
     ``off_bottom_fraction``, ``liftoffs``, ``max_flight_m`` (highest flight above the rock surface),
@@ -184,7 +194,42 @@ def simulate(
     """
     cfg, sys_, every = _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, track_energy, on_bounce,
                               backward_rotation)
-    return _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy)
+    op = _operation(cfg, off_bottom, block_speed, from_rest, rpm)
+    return _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy, op=op)
+
+
+#: the fastest block speed a trip may ask [m/s]
+MAX_BLOCK_SPEED = 5.0
+
+
+def _operation(cfg: DrillConfig, off_bottom: bool, block_speed: float | None, from_rest: bool, rpm: float | None) -> dict | None:
+    """The off-bottom or tripping operation of a run (None: drilling), validated."""
+    if block_speed is None and not off_bottom:
+        if from_rest:
+            raise ConfigError("from_rest = True needs off_bottom or block_speed (drilling starts in steady drilling)")
+        return None
+    if cfg.model != "fe":
+        raise ConfigError(f"off bottom and tripping need model = 'fe' (got model = {cfg.model!r})")
+    if block_speed is not None:
+        v = block_speed
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0 < abs(v) <= MAX_BLOCK_SPEED:
+            raise ConfigError(f"block_speed = {v!r} m/s (valid range: 0 < |block_speed| <= {MAX_BLOCK_SPEED:g}; "
+                              f"negative picks up, positive slacks off)")
+        omega = 0.0 if rpm is None else rpm_to_rad(cfg.operation.rpm)
+        return {"kind": "pick-up" if v < 0 else "slack-off", "block_speed": float(v), "omega": omega, "from_rest": bool(from_rest)}
+    return {"kind": "off-bottom", "block_speed": None, "omega": rpm_to_rad(cfg.operation.rpm), "from_rest": bool(from_rest)}
+
+
+def soft_string_reference(cfg: DrillConfig, op: dict):
+    """The soft-string torque and drag (:func:`drill_env.torque_drag.torque_drag`) of an operation
+    of :func:`_operation`: the steady hook load and surface torque a torque-and-drag chart shows."""
+    from .torque_drag import torque_drag
+
+    L = cfg.string.length
+    stations = cfg.wellbore.stations if cfg.wellbore is not None else ((0.0, 0.0, 0.0), (L, 0.0, 0.0))
+    mu = cfg.wellbore.friction_kinetic if cfg.wellbore is not None else 0.0
+    secs = [(x.length, cfg.material.rho * x.area * cfg.g_eff, x.r_outer) for x in cfg.string.sections]
+    return torque_drag(stations, secs, mu, axial_speed=op["block_speed"] or 0.0, rotary_speed=op["omega"])
 
 
 #: the longest run [s] and the most samples a run may hold (each sample: every channel as float64)
@@ -240,12 +285,25 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
     return cfg, sys_, every
 
 
-def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy) -> SimulationResult:
-    """Simulate a system prepared by :func:`_setup`."""
+def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy, op=None) -> SimulationResult:
+    """Simulate a system prepared by :func:`_setup` (``op``: an off-bottom or tripping operation of
+    :func:`_operation`, None to drill)."""
     dt = sys_.dt
     wob = cfg.operation.wob_kn * 1e3
     omega = rpm_to_rad(cfg.operation.rpm)
-    st = sys_.reset_steady(wob, omega, perturbation)
+    ramp = 0
+    if op is None:
+        st = sys_.reset_steady(wob, omega, perturbation)
+        control = st.hook_load
+    else:
+        omega = op["omega"]
+        v = op["block_speed"]
+        if op["from_rest"]:
+            st = sys_.reset_off_bottom(0.0, None if v is None else 0.0, perturbation=perturbation)
+            ramp = -(-int(round(1.0 / dt)) // every) * every  # whole samples: the sampling stays regular
+        else:
+            st = sys_.reset_off_bottom(omega, v, perturbation=perturbation)
+        control = st.hook_load if v is None else v
     n_total = int(round(duration / dt))
     n_samples = n_total // every
     out = np.zeros((n_samples, ig.N_CHANNELS))
@@ -261,7 +319,15 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         bar = tqdm(total=round(duration, 6), unit="s sim", desc=f"simulate {cfg.model} {cfg.operation.wob_kn:g} kN {cfg.operation.rpm:g} rpm", file=sys.stderr)
     while done < n_total:
         n = min(chunk, n_total - done)
-        taken = sys_.advance(n, omega, st.hook_load, out=out[row:], out_every=every, reset_stats=False)
+        if done < ramp:  # from rest: the speeds ramp up over the first second
+            n = min(n, ramp - done)
+            f0, f1 = done / ramp, (done + n) / ramp
+            c0 = st.hook_load if op["block_speed"] is None else f0 * control
+            c1 = st.hook_load if op["block_speed"] is None else f1 * control
+            taken = sys_.advance(n, f1 * omega, c1, omega_sp_start=f0 * omega, hook_start=c0, out=out[row:],
+                                 out_every=every, reset_stats=False)
+        else:
+            taken = sys_.advance(n, omega, control, out=out[row:], out_every=every, reset_stats=False)
         row += (done + taken) // every - done // every
         done += taken
         if bar is not None:
@@ -284,7 +350,10 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         "on_bounce": cfg.numerics.on_bounce,
         "backward_rotation": cfg.bit.backward_rotation,
         "bit_radius": cfg.bit.radius,
-        "steady": {"tob": st.tob, "depth_of_cut": st.depth_of_cut, "rop_m_per_h": st.rop * 3600, "hook_load": st.hook_load},
+        "steady": ({"tob": st.tob, "depth_of_cut": st.depth_of_cut, "rop_m_per_h": st.rop * 3600, "hook_load": st.hook_load}
+                   if op is None else {"hook_load": st.hook_load, "surface_torque": st.surface_torque}),
+        "operation": "drilling" if op is None else op["kind"],
+        "block_speed": None if op is None else op["block_speed"],
         "config": cfg.to_dict(),
     }
     energy = {}
@@ -380,6 +449,21 @@ def _print_metrics(m: dict, span: float) -> None:
     )
 
 
+def _print_operation(res: SimulationResult, cfg: DrillConfig, op: dict, t_from: float) -> None:
+    """The CLI's line on an off-bottom or tripping run: the mean surface torque and hook load over the
+    last part of the run against the soft-string reference, and the bit's stuck time."""
+    s = res.series
+    sel = s["t"] >= t_from
+    ref = soft_string_reference(cfg, op)
+    stuck = float(np.mean(s["bit_rpm"][sel] == 0.0)) if sel.any() else float("nan")
+    print(
+        f"{op['kind']}, last {res.end_time - t_from:.1f} s: surface torque {s['surface_torque'][sel].mean():.0f} N m "
+        f"(soft-string reference {ref.surface_torque:.0f} N m), hook load {s['hook_load'][sel].mean() / 1e3:.2f} kN "
+        f"(reference {ref.hook_load / 1e3:.2f} kN), bit speed {s['bit_rpm'][sel].min():.1f}-{s['bit_rpm'][sel].max():.1f} rpm, "
+        f"bit at rest {100 * stuck:.1f}% of the time"
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m drill_env.simulate",
@@ -400,6 +484,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--backward-rotation", choices=["allowed", "hindered"], default=None,
                    help="a bit at rest under a torque below the friction band: turns backwards, or stays at rest as the "
                         "paper assumes, the instants reported (default: bit.backward_rotation of the config, 'allowed')")
+    p.add_argument("--off-bottom", action="store_true",
+                   help="rotate with the bit clear of the rock, the hook holding the string (a deviated well's wall "
+                        "friction then carries the surface torque; docs/DEVIATED.md)")
+    p.add_argument("--block-speed", type=float, default=None, metavar="M_PER_S",
+                   help="trip: the block moves at this speed [m/s], negative picks up, positive slacks off, the bit off "
+                        "bottom; no rotation unless --rpm is given")
+    p.add_argument("--from-rest", action="store_true",
+                   help="off bottom or tripping: start with the string hanging at rest and ramp the speeds up over 1 s "
+                        "(default: start in the steady motion)")
     p.add_argument("--out", default="run.npz", help="output file; its name must end in .npz")
     p.add_argument("--plot", default=None, help="also draw the time traces and spectrograms to this image (format from the extension: .png, .pdf, .svg, ...)")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -413,6 +506,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cfg, sys_, every = _setup(args.config, args.wob, args.rpm, args.duration, args.dt, args.sample_dt, args.model,
                                   args.perturbation, False, args.on_bounce, args.backward_rotation)
+        op = _operation(cfg, args.off_bottom, args.block_speed, args.from_rest, args.rpm)
     except (ConfigError, ValueError) as exc:
         return print_error("python -m drill_env.simulate", exc)
     # the outputs must be writable before anything is simulated
@@ -421,7 +515,7 @@ def main(argv: list[str] | None = None) -> int:
     problem = output_file_problem(args.out, "--out") or (figure_problem(args.plot, "--plot") if args.plot else None)
     if problem:
         parser.error(problem)
-    res = _run(cfg, sys_, every, args.duration, args.sample_dt, args.perturbation, not args.no_progress, False)
+    res = _run(cfg, sys_, every, args.duration, args.sample_dt, args.perturbation, not args.no_progress, False, op=op)
     written = res.save(args.out)
     t_from = min(res.end_time / 2, max(0.0, res.end_time - 200.0))
     m = res.metrics(t_from=t_from)
@@ -430,15 +524,16 @@ def main(argv: list[str] | None = None) -> int:
               f"(--on-bounce stop) and {written} holds the samples up to that time", file=sys.stderr)
     print(f"wrote {written}: {res.series['t'].size} samples, status {res.status}, end {res.end_time:.2f} s")
     sm = res.summary
-    print(
-        f"whole run: off bottom {100 * sm['off_bottom_fraction']:.2f}% of the time ({sm['liftoffs']} lift-offs, "
-        f"highest flight {1e3 * sm['max_flight_m']:.3f} mm), turning backwards {100 * sm['backward_fraction']:.2f}% "
-        f"(lowest bit speed {sm['min_bit_rpm']:.1f} rpm), stuck {100 * sm['stuck_fraction']:.1f}%"
-    )
-    print(
-        f"whole run: weight on bit {sm['min_wob'] / 1e3:.2f} to {sm['max_wob'] / 1e3:.2f} kN, bit speed "
-        f"{sm['min_bit_rpm']:.1f} to {sm['max_bit_rpm']:.1f} rpm, hole deepened {sm['drilled_m']:.3f} m"
-    )
+    if op is None:  # off bottom or tripping, the bit's figures say nothing: the operation's line does
+        print(
+            f"whole run: off bottom {100 * sm['off_bottom_fraction']:.2f}% of the time ({sm['liftoffs']} lift-offs, "
+            f"highest flight {1e3 * sm['max_flight_m']:.3f} mm), turning backwards {100 * sm['backward_fraction']:.2f}% "
+            f"(lowest bit speed {sm['min_bit_rpm']:.1f} rpm), stuck {100 * sm['stuck_fraction']:.1f}%"
+        )
+        print(
+            f"whole run: weight on bit {sm['min_wob'] / 1e3:.2f} to {sm['max_wob'] / 1e3:.2f} kN, bit speed "
+            f"{sm['min_bit_rpm']:.1f} to {sm['max_bit_rpm']:.1f} rpm, hole deepened {sm['drilled_m']:.3f} m"
+        )
     if res.meta["backward_rotation"] == "hindered":
         times = sm["backward_detected_times"]
         print(
@@ -446,8 +541,14 @@ def main(argv: list[str] | None = None) -> int:
             f"{100 * sm['backward_detected_fraction']:.2f}% of the time"
             + (f", first at {times[0]:.2f} s" if times else "")
         )
-    if "onset_s" in m:  # fewer than two samples (a bounce right at the start): no metrics
+    if op is not None:
+        _print_operation(res, cfg, op, t_from)
+    elif "onset_s" in m:  # fewer than two samples (a bounce right at the start): no metrics
         _print_metrics(m, res.end_time - t_from)
+    if cfg.wellbore is not None and op is None:
+        ts = res.series["surface_torque"][res.series["t"] >= t_from]
+        print(f"deviated well: surface torque {ts.mean():.0f} N m on average over the last {res.end_time - t_from:.1f} s "
+              f"against {res.series['tob'][res.series['t'] >= t_from].mean():.0f} N m on the bit (the rest is the wall's friction)")
     if args.plot and res.series["t"].size >= 4:
         res.plot(args.plot)
         print(f"wrote {args.plot}")

@@ -241,3 +241,60 @@ def test_stick_at_the_wall_is_exact_without_chattering():
     assert stuck[0] and edges.size >= 5
     # no alternation of stick and slip at the step scale: every phase lasts at least 100 steps (measured: 130)
     assert np.diff(edges).min() >= 100
+
+
+# ------------------------------------------------------------------------------------------
+# operations: simulate --off-bottom, --block-speed
+# ------------------------------------------------------------------------------------------
+def test_simulate_off_bottom_and_trips_report_the_torque_and_drag_chart(build_hold):
+    from drill_env.simulate import simulate, soft_string_reference
+
+    cfg = build_hold
+    rot = simulate(cfg, rpm=60, duration=10, off_bottom=True)
+    assert rot.meta["operation"] == "off-bottom" and rot.off_bottom.min() == 1
+    ref = soft_string_reference(cfg, {"block_speed": None, "omega": RPM60})
+    assert rot.surface_torque[-100:].mean() == pytest.approx(ref.surface_torque, rel=3e-3)
+    assert rot.hook_load[-100:].mean() == pytest.approx(ref.hook_load, rel=3e-3)
+    for v in (-0.3, 0.3):
+        trip = simulate(cfg, duration=10, block_speed=v)
+        assert trip.meta["operation"] == ("pick-up" if v < 0 else "slack-off")
+        assert np.allclose(trip.block_velocity, v) and np.abs(trip.surface_rpm).max() == 0.0
+        ref = soft_string_reference(cfg, {"block_speed": v, "omega": 0.0})
+        assert trip.hook_load[-100:].mean() == pytest.approx(ref.hook_load, rel=3e-3)
+    # from rest: the rig ramps up over 1 s, then the waves ring about the steady torque
+    rest = simulate(cfg, rpm=60, duration=40, off_bottom=True, from_rest=True, perturbation=0.0)
+    assert rest.surface_rpm[0] < 1.0 and rest.surface_rpm[-1] == pytest.approx(60.0)
+    assert rest.surface_torque[-2000:].mean() == pytest.approx(
+        soft_string_reference(cfg, {"block_speed": None, "omega": RPM60}).surface_torque, rel=0.01)
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--block-speed", "0"], r"block_speed = 0.0 m/s \(valid range: 0 < \|block_speed\| <= 5"),
+    (["--block-speed", "nan"], r"block_speed = nan"),
+    (["--block-speed", "9"], r"block_speed = 9.0"),
+    (["--from-rest"], r"from_rest = True needs off_bottom or block_speed"),
+    (["--off-bottom", "--model", "lumped"], r"model = 'fe'"),
+])
+def test_bad_operations_are_one_line_errors(argv, msg, capsys, tmp_path):
+    from drill_env.simulate import main
+
+    import re
+
+    assert main([*argv, "--duration", "1", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and re.search(msg, err), err
+
+
+def test_simulate_cli_in_a_deviated_well_prints_the_reference(tmp_path, capsys):
+    import yaml
+
+    from drill_env.simulate import main
+
+    path = tmp_path / "bh.yaml"
+    path.write_text(yaml.safe_dump({"wellbore": {"friction": 0.3, "stations": BUILD_HOLD}}))
+    assert main(["--config", str(path), "--off-bottom", "--rpm", "60", "--duration", "4", "--out", str(tmp_path / "r.npz"),
+                 "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "off-bottom, last" in out and "soft-string reference 7065 N m" in out and "whole run" not in out
+    assert main(["--config", str(path), "--duration", "4", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 0
+    assert "the rest is the wall's friction" in capsys.readouterr().out
