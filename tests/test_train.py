@@ -528,3 +528,43 @@ def test_env_mix_trains_resumes_and_is_checked(tmp_path, capsys):
         err = _main_error(capsys, args(_mix_section(tmp_path, mix), tmp_path / name))
         assert msg in err, (name, err)
         assert not (tmp_path / name).exists(), name
+
+
+# ---------------------------------------------------------------------------------------------------- issue 18: Optuna search
+def test_optuna_search_space_is_the_documented_one():
+    """agents.training.optuna_search's PPO sampler stays inside SPACE: minibatch 128..1024 (never above
+    a rollout), rollouts 64..512 steps per env, 3..10 epochs, log_std_init searched."""
+    import optuna
+    from torch import nn
+
+    from agents.training.optuna_search import SPACE, sample_ppo_params
+
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    seen = set()
+    for _ in range(60):
+        trial = study.ask()
+        hp = sample_ppo_params(trial, 2, 8, {})
+        assert 64 <= hp["n_steps"] <= 512 and hp["batch_size"] <= hp["n_steps"] * 8
+        assert 128 <= hp["batch_size"] <= 1024 and hp["n_epochs"] in SPACE["n_epochs"]
+        assert 0.97 <= hp["gamma"] <= 0.999 and 0.9 <= hp["gae_lambda"] <= 0.999
+        assert 1e-5 <= hp["learning_rate"] <= 1e-3 and hp["clip_range"] in SPACE["clip_range"]
+        assert hp["policy_kwargs"]["log_std_init"] in SPACE["log_std_init"]
+        assert hp["policy_kwargs"]["activation_fn"] in (nn.Tanh, nn.ReLU)
+        seen.add(hp["policy_kwargs"]["log_std_init"])
+        study.tell(trial, 0.0)
+    assert seen == set(SPACE["log_std_init"])
+
+
+@pytest.mark.slow
+def test_optuna_search_runs_rl_zoo3_with_the_space(tmp_path):
+    import rl_zoo3  # noqa: F401
+
+    r = run_cli("-m", "agents.training.optuna_search", "--algo", "ppo", "--env", LUMPED, "--gym-packages", "drill_env",
+                "--conf-file", str(ROOT / "configs" / "train" / "ppo.yaml"), "-optimize", "--n-trials", "2", "--n-jobs", "1",
+                "-n", "1024", "--n-evaluations", "1", "--eval-episodes", "2", "--n-eval-envs", "1", "--sampler", "random",
+                "--pruner", "none", "--num-threads", "1", "--seed", "0", "-f", str(tmp_path), "--env-kwargs",
+                "max_episode_steps:50", "warmup_max:30.0", "--hyperparams", "n_envs:2", timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    report = next((tmp_path / "ppo").glob("report_*.csv"))
+    text = report.read_text()
+    assert "params_log_std_init" in text and text.count("\n") == 3  # a header and the two trials
