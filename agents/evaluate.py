@@ -145,7 +145,8 @@ class Evaluation:
         res = {}
         for k in METRICS:
             a, b = self.values(name, k), self.values(base, k)
-            mean, lo, hi = interval95(a - b)
+            with np.errstate(invalid="ignore"):  # inf - inf (an MSE without progress in both) is nan, dropped
+                mean, lo, hi = interval95(a - b)
             ma, mb = (float(np.mean(x[np.isfinite(x)])) if np.isfinite(x).any() else float("nan") for x in (a, b))
             rel = 100.0 * (ma - mb) / abs(mb) if mb != 0.0 and math.isfinite(mb) and math.isfinite(ma) else float("nan")
             res[k] = {"diff": mean, "diff_ci95": [lo, hi], "relative_pct": rel}
