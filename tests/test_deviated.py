@@ -298,3 +298,26 @@ def test_simulate_cli_in_a_deviated_well_prints_the_reference(tmp_path, capsys):
     assert "off-bottom, last" in out and "soft-string reference 7065 N m" in out and "whole run" not in out
     assert main(["--config", str(path), "--duration", "4", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 0
     assert "the rest is the wall's friction" in capsys.readouterr().out
+
+
+def test_static_above_kinetic_wall_friction_alone_sustains_off_bottom_stick_slip():
+    # horizontal well, bit off bottom, the rig started from rest to 5 rpm: with static 0.35 above kinetic
+    # 0.25 the string keeps sticking and slipping (the bit at up to 4x the rig's speed); with both 0.25
+    # the start-up sets an (undamped) oscillation that never brings the bit to rest again
+    om = 5 * 2 * math.pi / 60
+    res = {}
+    for mu in ([0.35, 0.25], 0.25):
+        cfg = make_config(wellbore={"friction": mu, "stations": HORIZONTAL}, string=LONG_STRING, numerics={"dt": 2e-3})
+        s = DrillSystem(cfg)
+        hang = s.reset_off_bottom(0.0)
+        s.advance(500, om, hang.hook_load, omega_sp_start=0.0)
+        s.advance(50000, om, hang.hook_load)  # 100 s
+        out = np.zeros((10000, ig.N_CHANNELS))
+        s.advance(50000, om, hang.hook_load, out=out, out_every=5)  # 100-200 s
+        b = out[:, ig.C["bit_omega"]]
+        res[str(mu)] = ((b == 0.0).mean(), b.max() / om, b.min())
+    stuck, peak, low = res["[0.35, 0.25]"]
+    # measured: at rest 41.5 % of 100-200 s, peaks 4.4x the rig's speed
+    assert stuck > 0.2 and peak > 3.0 and low == 0.0
+    stuck, peak, low = res["0.25"]
+    assert stuck == 0.0 and peak < 2.1 and low > 0.0  # measured: 1.97x, never below 0.13 rpm
