@@ -144,7 +144,7 @@ class DrillSystem:
         The rock surface is the one steady drilling leaves ahead of the blades at the (perturbed)
         bit angle, so the depth of cut starts at ``d_0``.
         """
-        st = self._steady(wob, omega)
+        st = self.steady_drilling(wob, omega)
         self.steady = st
         self.p[ig.P_BLOCK] = 0.0
         v = self.views
@@ -177,7 +177,7 @@ class DrillSystem:
         ig.reset_acc(self.acc)
         return st
 
-    def _steady(self, wob: float, omega: float) -> SteadyState:
+    def steady_drilling(self, wob: float, omega: float) -> SteadyState:
         """Steady drilling: :func:`drill_env.fem.steady_state`, or in a deviated well the same bit
         numbers with the string's deformation, hook load and surface torque held by the wall
         friction (:func:`drill_env.wellbore.steady_motion`)."""

@@ -40,7 +40,7 @@ import numpy as np
 if TYPE_CHECKING:
     from .config import DrillConfig
 
-__all__ = ["Path3D", "min_curvature", "tangent", "contact_rows", "ContactRows", "SteadyMotion", "steady_motion"]
+__all__ = ["Path3D", "min_curvature", "tangent", "contact_rows", "ContactRows", "SteadyMotion", "steady_motion", "path_summary"]
 
 
 def tangent(inc_deg: np.ndarray | float, azi_deg: np.ndarray | float) -> np.ndarray:
@@ -208,3 +208,23 @@ def steady_motion(axial, torsion, rows: ContactRows, v: float, omega: float, wob
     for e in range(n - 1):
         phi[e + 1] = phi[e] + st[e] / torsion.k[e]
     return SteadyMotion(s, -st, N, float(hook), float(-st[0]), u, phi)
+
+
+def path_summary(stations, step: float = 1.0) -> dict[str, float]:
+    """What a well plan states about its path: measured depth, true vertical depth, horizontal
+    displacement, the largest inclination [deg] and the largest dogleg severity [deg/30 m]."""
+    p = min_curvature(stations)
+    md = p.md
+    course = np.diff(md)
+    dls = np.degrees(p.dogleg) / course * 30.0
+    st = np.asarray(stations, dtype=float)
+    n = max(2, int(math.ceil(md[-1] / step)) + 1)
+    inc = p.inclination(np.linspace(0.0, md[-1], n))
+    end = p.pos[-1]
+    return {
+        "md_m": float(md[-1]),
+        "tvd_m": float(end[2]),
+        "horizontal_m": float(math.hypot(end[0], end[1])),
+        "max_inclination_deg": float(max(inc.max(), st[:, 1].max())),
+        "max_dogleg_deg_per_30m": float(dls.max()),
+    }

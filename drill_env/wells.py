@@ -403,7 +403,10 @@ def well_summary(cfg: DrillConfig, rpm: float | None = None, wob_kn: float | Non
     rpm = cfg.operation.rpm if rpm is None else rpm
     wob_kn = cfg.operation.wob_kn if wob_kn is None else wob_kn
     f = torsional_frequencies(cfg, 2)
-    st = steady_state(build_model(cfg), wob_kn * 1e3, rpm_to_rad(rpm))
+    if cfg.wellbore is None:
+        st = steady_state(build_model(cfg), wob_kn * 1e3, rpm_to_rad(rpm))
+    else:  # a deviated well: the hook load and the surface torque of steady drilling held by the wall friction
+        st = DrillSystem(cfg).steady_drilling(wob_kn * 1e3, rpm_to_rad(rpm))
     return {
         "length_m": float(cfg.string.length),
         "elements": int(sum(s.elements for s in cfg.string.sections)),
@@ -418,6 +421,7 @@ def well_summary(cfg: DrillConfig, rpm: float | None = None, wob_kn: float | Non
         "tob_knm": st.tob / 1e3,
         "rop_m_per_h": st.rop * 3600.0,
         "hook_load_kn": st.hook_load / 1e3,
+        "surface_torque_knm": st.surface_torque / 1e3,
     }
 
 

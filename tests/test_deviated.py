@@ -321,3 +321,61 @@ def test_static_above_kinetic_wall_friction_alone_sustains_off_bottom_stick_slip
     assert stuck > 0.2 and peak > 3.0 and low == 0.0
     stuck, peak, low = res["0.25"]
     assert stuck == 0.0 and peak < 2.1 and low > 0.0  # measured: 1.97x, never below 0.13 rpm
+
+
+# ------------------------------------------------------------------------------------------
+# the deviated wells of configs/wells/
+# ------------------------------------------------------------------------------------------
+DEVIATED = sorted((Path(__file__).resolve().parents[1] / "configs" / "wells").glob("d*.yaml"))
+
+
+def _number(text: str, pattern: str) -> float:
+    import re
+
+    m = re.search(pattern, text)
+    assert m, pattern
+    return float(m.group(1))
+
+
+def test_the_catalogue_has_the_four_kinds_of_deviated_well():
+    from drill_env.config import load_config
+    from drill_env.wellbore import path_summary
+
+    kinds = {p.stem.split("_", 1)[1].rsplit("_", 1)[0] for p in DEVIATED}
+    assert {"build_hold", "s_shaped", "horizontal", "extended_reach"} <= kinds
+    for p in DEVIATED:
+        cfg = load_config(p)
+        ps = path_summary(cfg.wellbore.stations)
+        if "horizontal" in p.stem:
+            last = np.asarray(cfg.wellbore.stations)
+            lateral = last[-1, 0] - last[last[:, 1] >= 89.999, 0].min()
+            assert ps["max_inclination_deg"] == pytest.approx(90.0) and 1000 <= lateral <= 2000
+        if "extended_reach" in p.stem:
+            assert ps["horizontal_m"] > 2 * ps["tvd_m"]  # the usual definition of extended reach
+        if "s_shaped" in p.stem:
+            assert cfg.wellbore.stations[-1][1] == 0.0 and ps["max_inclination_deg"] >= 20
+
+
+@pytest.mark.parametrize("path", DEVIATED, ids=[p.stem for p in DEVIATED])
+def test_deviated_well_headers_are_the_code_s_numbers(path):
+    from drill_env.config import load_config
+    from drill_env.simulate import soft_string_reference
+    from drill_env.wellbore import path_summary
+    from drill_env.wells import well_summary
+
+    text = path.read_text()
+    cfg = load_config(path)
+    ps = path_summary(cfg.wellbore.stations)
+    assert ps["tvd_m"] == pytest.approx(_number(text, r"TVD ([0-9.]+) m"), abs=0.05)
+    assert ps["horizontal_m"] == pytest.approx(_number(text, r"horizontal displacement ([0-9.]+) m"), abs=0.05)
+    assert ps["max_dogleg_deg_per_30m"] == pytest.approx(_number(text, r"largest dogleg ([0-9.]+) deg/30 m"), abs=0.005)
+    om = cfg.operation.rpm * 2 * math.pi / 60
+    rot = soft_string_reference(cfg, {"block_speed": None, "omega": om})
+    assert rot.surface_torque == pytest.approx(_number(text, r"surface torque ([0-9.]+) N m, hook load"), abs=0.5)
+    up = soft_string_reference(cfg, {"block_speed": -0.3, "omega": 0.0})
+    assert up.hook_load / 1e3 == pytest.approx(_number(text, r"pick-up ([0-9.]+) kN"), abs=0.05)
+    s = well_summary(cfg)
+    assert s["surface_torque_knm"] * 1e3 == pytest.approx(_number(text, r"operating point: surface torque ([0-9.]+) N m"), abs=0.5)
+    assert s["hook_load_kn"] == pytest.approx(_number(text, r"ROP [0-9.]+ m/h, hook load ([0-9.]+) kN"), abs=0.05)
+    # the friction is what the surface torque carries beyond the bit's
+    assert s["surface_torque_knm"] > 5 * s["tob_knm"]
