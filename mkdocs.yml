@@ -99,6 +99,7 @@ nav:
       - In brief: model-brief.md
       - In full: MODEL.md
       - Validation: validation.md
+      - Deviated wells, torque and drag: DEVIATED.md
   - Environments: environments.md
   - Controllers and evaluation: controllers.md
   - Training and shipped agents: training.md

@@ -235,3 +235,34 @@ def plot_sweep(res: SweepResult | Mapping | str | Path, path: str | Path | None 
     if path is not None:
         fig.savefig(path, dpi=120)
     return fig
+
+
+def plot_torque_drag(chart: Mapping[str, Any], path: str | Path | None = None) -> Figure:
+    """The torque-and-drag chart of :func:`drill_env.torque_drag.chart`: tension and torque along the
+    string (soft-string reference, lines) for each friction factor, and the dynamic model's surface
+    values (markers at the rig, the mean over the end of a run from rest)."""
+    fig, ax = _figure(1, 2, (11, 5))
+    colors = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e")
+    styles = {"pick-up": "-", "rotating": "--", "slack-off": ":"}
+    for k, (mu, rows) in enumerate(chart["curves"].items()):
+        c = colors[k % len(colors)]
+        for op, prof in rows.items():
+            ax[0, 0].plot(prof["tension"] / 1e3, prof["s"], styles[op], color=c, lw=1.3,
+                          label=f"μ = {mu:g}, {op}" if k == 0 or op == "rotating" else None)
+            sim = chart["simulated"][mu][op]
+            ax[0, 0].plot(sim["hook_load"] / 1e3, 0.0, "o", color=c, mfc="none", ms=7)
+        rot = rows["rotating"]
+        ax[0, 1].plot(rot["torque"] / 1e3, rot["s"], "--", color=c, lw=1.3, label=f"μ = {mu:g}")
+        ax[0, 1].plot(chart["simulated"][mu]["rotating"]["surface_torque"] / 1e3, 0.0, "o", color=c, mfc="none", ms=7)
+    for a in ax[0]:
+        a.invert_yaxis()
+        a.set_ylabel("measured depth [m]")
+        a.grid(alpha=0.3)
+    ax[0, 0].set_xlabel("tension [kN]  (line: soft-string reference; circle: simulated hook load)")
+    ax[0, 1].set_xlabel("torque [kN m], rotating off bottom  (circle: simulated surface torque)")
+    ax[0, 0].legend(fontsize=7, loc="lower left")
+    ax[0, 1].legend(fontsize=7, loc="lower right")
+    fig.suptitle(chart["title"], fontsize=10)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig

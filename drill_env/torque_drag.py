@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-__all__ = ["TorqueDrag", "torque_drag"]
+__all__ = ["TorqueDrag", "torque_drag", "chart"]
 
 
 @dataclass(frozen=True)
@@ -148,3 +148,62 @@ def torque_drag(
     order = np.argsort(s, kind="stable")
     return TorqueDrag(s[order], np.concatenate(Fs)[::-1][order], np.concatenate(Ts)[::-1][order],
                       np.concatenate(Ns)[::-1][order])
+
+
+#: the chart's well: the paper string (1200 m) in a build-and-hold path, 60° at 30° azimuth
+CHART_STATIONS = ((0.0, 0.0, 0.0), (400.0, 0.0, 0.0), (1000.0, 60.0, 30.0), (1200.0, 60.0, 30.0))
+CHART_FRICTION = (0.1, 0.2, 0.3, 0.4)
+
+
+def chart(friction: Sequence[float] = CHART_FRICTION, rpm: float = 60.0, trip_speed: float = 0.3, duration: float = 40.0,
+          stations: Sequence[Sequence[float]] = CHART_STATIONS) -> dict:
+    """The torque-and-drag chart of the paper string in a deviated path: for each friction factor the
+    soft-string tension and torque along the string (pick-up and slack-off at ``trip_speed`` m/s without
+    rotation, rotating off bottom at ``rpm``) and the dynamic model's surface values: runs from the
+    string hanging at rest, speeds ramped up over 1 s, the mean over the last half of ``duration`` s."""
+    from .config import make_config
+    from .simulate import simulate, soft_string_reference
+
+    curves, simulated = {}, {}
+    om = rpm * 2 * math.pi / 60
+    for mu in friction:
+        cfg = make_config(wellbore={"friction": float(mu), "stations": [list(x) for x in stations]})
+        curves[mu], simulated[mu] = {}, {}
+        for op, v, w in (("pick-up", -trip_speed, 0.0), ("rotating", None, om), ("slack-off", trip_speed, 0.0)):
+            ref = soft_string_reference(cfg, {"block_speed": v, "omega": w})
+            curves[mu][op] = {"s": ref.s, "tension": ref.tension, "torque": ref.torque}
+            r = simulate(cfg, rpm=rpm if w else None, duration=duration, off_bottom=v is None, block_speed=v,
+                         from_rest=True, perturbation=0.0)
+            half = r.t >= duration / 2
+            simulated[mu][op] = {"hook_load": float(r.hook_load[half].mean()), "surface_torque": float(r.surface_torque[half].mean()),
+                                 "ref_hook_load": ref.hook_load, "ref_surface_torque": ref.surface_torque}
+    title = (f"Torque and drag, the paper string (1200 m) in a build-and-hold path (60° from 400-1000 m); "
+             f"trips at {trip_speed:g} m/s, rotation at {rpm:g} rpm")
+    return {"curves": curves, "simulated": simulated, "title": title}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m drill_env.torque_drag [--plot PATH]``: the chart's table (simulated against the
+    soft-string reference) and, with ``--plot``, its figure."""
+    import argparse
+
+    p = argparse.ArgumentParser(prog="python -m drill_env.torque_drag", description=main.__doc__.splitlines()[0])
+    p.add_argument("--plot", default=None, help="write the chart to this image")
+    args = p.parse_args(argv)
+    c = chart()
+    print("| μ | operation | simulated hook load [kN] | reference [kN] | simulated surface torque [N m] | reference [N m] |")
+    print("|---|---|---|---|---|---|")
+    for mu, rows in c["simulated"].items():
+        for op, x in rows.items():
+            print(f"| {mu:g} | {op} | {x['hook_load'] / 1e3:.2f} | {x['ref_hook_load'] / 1e3:.2f} | "
+                  f"{x['surface_torque']:.0f} | {x['ref_surface_torque']:.0f} |")
+    if args.plot:
+        from .plotting import plot_torque_drag
+
+        plot_torque_drag(c, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -379,3 +379,19 @@ def test_deviated_well_headers_are_the_code_s_numbers(path):
     assert s["hook_load_kn"] == pytest.approx(_number(text, r"ROP [0-9.]+ m/h, hook load ([0-9.]+) kN"), abs=0.05)
     # the friction is what the surface torque carries beyond the bit's
     assert s["surface_torque_knm"] > 5 * s["tob_knm"]
+
+
+def test_the_torque_and_drag_chart_matches_the_reference(tmp_path):
+    # docs/DEVIATED.md's chart: from-rest runs against the soft-string reference, friction 0.1-0.4
+    from drill_env.plotting import plot_torque_drag
+    from drill_env.torque_drag import chart
+
+    c = chart()
+    for mu, rows in c["simulated"].items():
+        for op, x in rows.items():
+            # measured: hook loads within 0.46 % (pick-up at 0.4: 548.3 vs 550.9 kN), torques within 0.2 %
+            assert x["hook_load"] == pytest.approx(x["ref_hook_load"], rel=5e-3), (mu, op)
+            if op == "rotating":
+                assert x["surface_torque"] == pytest.approx(x["ref_surface_torque"], rel=2e-3), mu
+    plot_torque_drag(c, tmp_path / "chart.png")
+    assert (tmp_path / "chart.png").stat().st_size > 10_000
