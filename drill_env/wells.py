@@ -202,6 +202,14 @@ DEFAULT_RANGES: dict[str, Any] = {
     "operating_point_attempts": 6,  # operating points tried per well before the well is redrawn
     "horizon_s": WARMUP_HORIZON,  # the first stick must come within it [s]
     "element_length": ELEMENT_LENGTH,  # [m]
+    # well paths (docs/DEVIATED.md): a share of the wells is deviated, the others vertical. 0 by default:
+    # then no trajectory is drawn and every draw is what it was
+    "deviated_share": 0.0,  # share of deviated wells: vertical to a kick-off, a build, a tangent to the bit
+    "kickoff_m": (300.0, 1500.0),  # kick-off point, measured depth [m] (at most the string less 100 m)
+    "build_rate_deg_per_30m": (1.5, 4.0),  # build rate [deg/30 m]
+    "inclination_deg": (20.0, 90.0),  # tangent inclination [deg] (reached earlier if the string is short)
+    "azimuth_deg": (0.0, 360.0),  # azimuth of the build and the tangent [deg]
+    "wall_friction": (0.15, 0.35),  # Coulomb friction factor string-wall [-] (static = kinetic)
 }
 
 
@@ -223,6 +231,11 @@ RANGE_LIMITS: dict[str, tuple[float, float, bool, str]] = {
     "wob_factor": (1.0, 20.0, True, "x W_fs"),
     "high_wob_factor": (1.0, 20.0, True, "x W_fs"),
     "perturbation": (0.0, 2.0, False, "x rig speed"),
+    "kickoff_m": (0.0, 12000.0, False, "m"),
+    "build_rate_deg_per_30m": (0.0, 20.0, True, "deg/30 m"),
+    "inclination_deg": (0.0, 90.0, False, "deg"),
+    "azimuth_deg": (0.0, 360.0, False, "deg"),
+    "wall_friction": (0.0, 1.0, False, ""),
 }
 #: wells drawn (each with up to ``operating_point_attempts`` operating points) before :func:`draw_well`
 #: gives up with a :class:`ConfigError` naming the ranges (with the default ranges 23.7 % of the draws
@@ -272,6 +285,12 @@ class WellRanges(BaseModel):
     operating_point_attempts: int = Field(DEFAULT_RANGES["operating_point_attempts"], ge=1, le=100, strict=True)
     horizon_s: float = Field(DEFAULT_RANGES["horizon_s"], ge=1.0, le=3600.0, strict=True)
     element_length: float = Field(DEFAULT_RANGES["element_length"], ge=1.0, le=500.0, strict=True)
+    deviated_share: float = Field(DEFAULT_RANGES["deviated_share"], ge=0, le=1, strict=True)
+    kickoff_m: tuple[float, float] = DEFAULT_RANGES["kickoff_m"]
+    build_rate_deg_per_30m: tuple[float, float] = DEFAULT_RANGES["build_rate_deg_per_30m"]
+    inclination_deg: tuple[float, float] = DEFAULT_RANGES["inclination_deg"]
+    azimuth_deg: tuple[float, float] = DEFAULT_RANGES["azimuth_deg"]
+    wall_friction: tuple[float, float] = DEFAULT_RANGES["wall_friction"]
 
     @field_validator("*", mode="before")
     @classmethod
@@ -553,6 +572,9 @@ def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConf
     mud = rng.random() < r["mud_probability"]
     rho_mud = _u(rng, r["mud_density"]) if mud else 0.0
     el = float(r["element_length"])
+    wellbore = None
+    if r["deviated_share"] > 0 and rng.random() < r["deviated_share"]:  # no draw at all with a share of 0
+        wellbore = _draw_path(rng, r, length)
     data = {
         "string": {"sections": [
             {"name": "drill_pipe", "length": length - bha, "r_outer": pipe.r_outer, "r_inner": pipe.r_inner, "element_length": el},
@@ -566,6 +588,8 @@ def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConf
         # a placeholder operating point the configuration accepts (replaced once one is chosen)
         "operation": {"mud_density": rho_mud, "wob_kn": 1.5 * eps * 0.5 * bit_in * INCH * wf * (sigma / eps) / 1e3 + 1.0, "rpm": 60.0},
     }
+    if wellbore is not None:
+        data["wellbore"] = wellbore
     try:
         cfg = make_config(data)
     except ConfigError as exc:
@@ -588,12 +612,41 @@ def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConf
         "mud_density": rho_mud,
         "elements": [s.elements for s in cfg.string.sections],
         "dt": float(cfg.numerics.dt),
+        "deviated": wellbore is not None,
     }
+    if wellbore is not None:
+        st = wellbore["stations"]
+        desc.update(kickoff_m=st[1][0], inclination_deg=max(x[1] for x in st), azimuth_deg=st[-1][2],
+                    wall_friction=wellbore["friction"])
     return cfg, desc
 
 
+def _draw_path(rng: np.random.Generator, r: dict[str, Any], length: float) -> dict[str, Any]:
+    """A build-and-hold path for a string of ``length`` m: vertical to the kick-off, a build at the drawn
+    rate to the drawn inclination (or as far as the string reaches), a tangent to the bit."""
+    ko = min(_u(rng, r["kickoff_m"]), length - 100.0)
+    rate = _u(rng, r["build_rate_deg_per_30m"])
+    inc = _u(rng, r["inclination_deg"])
+    azi = _u(rng, r["azimuth_deg"]) % 360.0
+    mu = _u(rng, r["wall_friction"])
+    end = ko + inc / rate * 30.0
+    if end >= length - 1.0:  # the string ends inside the build
+        stations = [[0.0, 0.0, 0.0], [ko, 0.0, azi], [length, rate * (length - ko) / 30.0, azi]]
+    else:
+        stations = [[0.0, 0.0, 0.0], [ko, 0.0, azi], [end, inc, azi], [length, inc, azi]]
+    # a kick-off at the rig or no build (inclination 0) leaves two stations at one depth: keep the deeper one's
+    out = [stations[0]]
+    for row in stations[1:]:
+        if row[0] > out[-1][0] + 1e-9:
+            out.append(row)
+        else:
+            out[-1] = [out[-1][0], row[1], row[2]] if out[-1][0] > 0 else [0.0, 0.0, 0.0]
+    stations = out
+    return {"friction": mu, "stations": stations}
+
+
 def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **ranges: Any) -> Well:
-    """Draw a vertical well whose string develops torsional stick-slip at its nominal operating point.
+    """Draw a well whose string develops torsional stick-slip at its nominal operating point.
 
     ``ranges`` override :data:`DEFAULT_RANGES`. A draw picks the string, bit, rock and damping, then
     up to ``operating_point_attempts`` operating points: a share ``high_weight_share`` of draws look
@@ -606,6 +659,10 @@ def draw_well(rng: np.random.Generator, _stats: dict[str, Any] | None = None, **
     first-mode draw must not lift off before it sticks (the env's warm-up redraws those). A well
     with no such point is redrawn, at most :data:`MAX_DRAWS` times: then a :class:`ConfigError` says
     that these ranges give no well with stick-slip.
+
+    A share ``deviated_share`` of the wells (0 by default: then no trajectory is drawn) is deviated:
+    vertical to a kick-off at ``kickoff_m``, built at ``build_rate_deg_per_30m`` to ``inclination_deg``
+    at ``azimuth_deg``, a tangent to the bit, wall friction ``wall_friction`` (docs/DEVIATED.md).
     """
     r = _check_ranges(ranges)
     stats = _stats if _stats is not None else {}
@@ -643,6 +700,11 @@ def _operating_point(rng: np.random.Generator, cfg: DrillConfig, desc: dict[str,
         stats["operating_points"] = stats.get("operating_points", 0) + 1
         if wob >= 0.9 * cfg.string_weight:
             continue
+        if cfg.wellbore is not None:  # the axial weight less the wall's drag must carry the weight on bit
+            try:
+                DrillSystem(cfg).steady_drilling(wob, rpm_to_rad(rpm))
+            except ValueError:
+                continue
         pert = warmup_perturbation(kappa, rpm, f1)
         res = warmup_check(cfg, rpm, wob / 1e3, pert, horizon=r["horizon_s"], stop_on_lift=not high, f1_hz=f1)
         if not res.sticks:
