@@ -163,9 +163,10 @@ def chart(friction: Sequence[float] = CHART_FRICTION, rpm: float = 60.0, trip_sp
     string hanging at rest, speeds ramped up over 1 s, the mean over the last half of ``duration`` s."""
     from .config import make_config
     from .simulate import simulate, soft_string_reference
+    from .units import rpm_to_rad
 
     curves, simulated = {}, {}
-    om = rpm * 2 * math.pi / 60
+    om = rpm_to_rad(rpm)
     for mu in friction:
         cfg = make_config(wellbore={"friction": float(mu), "stations": [list(x) for x in stations]})
         curves[mu], simulated[mu] = {}, {}
