@@ -446,3 +446,43 @@ def test_bad_trajectory_ranges_are_refused(ranges, msg):
 
     with pytest.raises(ConfigError, match=msg):
         W.check_ranges(ranges)
+
+
+def test_the_wall_projection_is_coulomb_friction_at_the_end_of_step_velocity():
+    # _kick_wall on random node states: a slipping node's friction impulse has magnitude dt μ_k N and
+    # points against its end-of-step sliding velocity (the implicit Coulomb law); a stuck node needed
+    # at most μ N to stop, with μ static for a node at rest at the start of the step
+    rng = np.random.default_rng(7)
+    n, dt, mu_s, mu_k = 400, 2e-3, 0.4, 0.3
+    ma = rng.uniform(50, 600, n)
+    mt = ma * rng.uniform(0.5, 1.0, n) * rng.uniform(0.05, 0.1, n) ** 2  # I = m r² (0.5-1)
+    rr = np.sqrt(mt / ma / rng.uniform(0.5, 1.0, n))
+    ia, it = dt / ma, dt / mt
+    fa, ft = rng.normal(0, 500, n), rng.normal(0, 30, n)
+    sa = rng.uniform(0, 3e5, n)
+    c = rng.normal(0, 2e-3, (3, n))
+    g = rng.normal(0, 300, (3, n))
+    v0 = rng.normal(0, 0.05, n) * (rng.random(n) < 0.7)
+    w0 = rng.normal(0, 0.5, n) * (v0 != 0)
+    va, wt = v0.copy(), w0.copy()
+    e = ig._kick_wall(va, wt, ma, mt, ia, it, fa, ft, sa, c[0], c[1], c[2], g[0], g[1], g[2], rr, mu_s, mu_k, dt)
+    dis = 0.0
+    for i in range(1, n):
+        F = 0.5 * (sa[i - 1] + sa[i]) if i < n - 1 else sa[i - 1]
+        N = np.linalg.norm(F * c[:, i] + g[:, i])
+        vf, wf = v0[i] + ia[i] * fa[i], w0[i] + it[i] * ft[i]
+        r = rr[i]
+        # the friction force on the contact point: axial, and tangential (torque / r)
+        f = np.array([ma[i] * (vf - va[i]) / dt, mt[i] * (wf - wt[i]) / dt / r])
+        s = np.array([va[i], r * wt[i]])
+        if va[i] == 0.0 and wt[i] == 0.0:
+            mu = mu_s if (v0[i] == 0.0 and w0[i] == 0.0) else mu_k
+            assert np.linalg.norm(f) <= mu * N * (1 + 1e-12)
+        else:
+            assert np.linalg.norm(f) == pytest.approx(mu_k * N, rel=1e-11)
+            assert np.dot(f, s) == pytest.approx(np.linalg.norm(f) * np.linalg.norm(s), rel=1e-11)  # along s
+            dis += dt * mu_k * N * np.linalg.norm(s)
+    assert va[0] == pytest.approx(v0[0] + ia[0] * fa[0])
+    assert e == pytest.approx(dis, rel=1e-11)
+    stuck = (va[1:] == 0) & (wt[1:] == 0)
+    assert 0.05 < stuck.mean() < 0.95  # both branches exercised
