@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["candidates", "main", "select", "validation_groups"]
+__all__ = ["candidates", "main", "plot_selections", "select", "validation_groups"]
 
 CKPT = re.compile(r"model_(\d+)_steps\.zip$")
 SELECTED = "selected_model"
@@ -176,6 +176,40 @@ def plot_selection(result: Mapping[str, Any], path: str | Path) -> None:
     plt.close(fig)
 
 
+def plot_selections(results: list[Mapping[str, Any]], path: str | Path) -> None:
+    """Several runs' validation curves in one figure (the seeds of one training variant), each
+    run's selected checkpoint circled."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, res in enumerate(results):
+        ck = [r for r in res["candidates"] if r["label"].endswith(" steps") and r["iqm"] is not None]
+        x = np.array([r["steps"] for r in ck], float) / 1e6
+        y = np.array([r["iqm"] for r in ck], float)
+        lo = np.array([r["ci95"][0] for r in ck], float)
+        hi = np.array([r["ci95"][1] for r in ck], float)
+        ax.plot(x, y, "o-", color=f"C{k}", ms=4, label=Path(res["run"]).name)
+        ax.fill_between(x, lo, hi, color=f"C{k}", alpha=0.12)
+        s = res["selected"]
+        if s["steps"] is not None and s["iqm"] is not None:
+            ax.plot(s["steps"] / 1e6, s["iqm"], "o", mfc="none", mec=f"C{k}", ms=14, mew=2)
+    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="best classical controller")
+    ax.axhline(0.0, color="grey", lw=0.8, ls=":", label="constant set-points")
+    v = results[0]["validation"] if results else {"groups": [], "episodes": 0, "seed_offset": 0}
+    ax.set_xlabel("training steps [millions]")
+    ax.set_ylabel("normalised return, IQM")
+    ax.set_title(f"validation ({len(v['groups'])} groups x {v['episodes']} episodes, seed offset {v['seed_offset']}); "
+                 f"circled: selected", fontsize=9)
+    ax.legend(fontsize=8, loc="lower right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def format_result(result: Mapping[str, Any]) -> str:
     lines = [f"== {result['run']}", f"{'candidate':<28} {'normalised return, IQM [95 %]':<32} P(> best classical)"]
     for r in result["candidates"]:
@@ -195,6 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--every", type=int, default=1, help="score every k-th checkpoint (the last always)")
     p.add_argument("--algo", default=None, help="algorithm of the runs (default: from each run's config.yaml)")
     p.add_argument("--no-copy", action="store_true", help="score only: do not write RUN/selected_model.zip")
+    p.add_argument("--plot", metavar="OUT.png", help="also draw every run's validation curve in one figure")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -210,14 +245,18 @@ def main(argv: Iterable[str] | None = None) -> int:
             candidates(run, a.every)  # every run has something to score, before any work
     except ValueError as exc:
         p.error(str(exc))
+    results = []
     for run in a.runs:
         try:
             res = select(run, groups, suite, a.every, a.algo, progress=not a.no_progress, copy=not a.no_copy)
         except (ValueError, FileNotFoundError, RuntimeError) as exc:
             print(f"error: {run}: {exc}", file=sys.stderr)
             return 2
+        results.append(res)
         print(format_result(res))
         print()
+    if a.plot:
+        plot_selections(results, a.plot)
     return 0
 
 

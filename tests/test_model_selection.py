@@ -51,7 +51,8 @@ def test_selects_the_best_checkpoint_on_validation_seeds(tmp_path, capsys):
     assert B.main(["--suite", "tiny", "--controllers", "constant,z_torque,soft_torque", "--episodes", "2", "--seed-offset", "20",
                    "--json", str(val), "--no-progress"]) == 0
     run = _fake_run(tmp_path)
-    assert S.main([str(run), "--validation", str(val), "--algo", "ppo", "--no-progress"]) == 0
+    assert S.main([str(run), "--validation", str(val), "--algo", "ppo", "--no-progress", "--plot", str(tmp_path / "all.png")]) == 0
+    assert (tmp_path / "all.png").stat().st_size > 1000
     res = json.loads((run / "selection.json").read_text())
     rows = res["candidates"]
     assert [r["steps"] for r in rows] == [100, 200] and res["validation"] == {"groups": ["paper", "latency"], "episodes": 2,
