@@ -15,7 +15,7 @@ pytest.importorskip("stable_baselines3")
 
 
 def test_models_are_shipped():
-    assert {p.name for p in MODELS} >= {"ppo_stiff", "ppo_ztorque", "sac_ztorque", "wells_ppo_ztorque"}
+    assert {p.name for p in MODELS} >= {"ppo_stiff", "ppo_ztorque", "sac_ztorque", "wells_ppo_ztorque", "generalist_ppo"}
 
 
 @pytest.mark.parametrize("path", MODELS, ids=[p.name for p in MODELS])
