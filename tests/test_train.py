@@ -519,11 +519,12 @@ def test_env_mix_trains_resumes_and_is_checked(tmp_path, capsys):
     assert "env_mix" not in yaml.safe_load(hyper)[LUMPED] and "DrillString-v0" in hyper.splitlines()[2]  # rl-zoo3 refuses the key
     assert train.main(["--resume", str(out), "--total-timesteps", "768", "--no-progress-bar"]) == 0
     assert saved_timesteps(out / "model.zip") >= 768
-    bad = {"differ": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"max_episode_steps": 50}}}, "max_episode_steps differ from env_kwargs"),
+    bad = {"differ": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"max_episode_steps": 50}}}, "max_episode_steps differs from env_kwargs"),
            "rows": ({"DrillString-v0": {"n_envs": 4}}, "the main env DrillStringLumped-v0 needs at least one"),
            "main": ({LUMPED: {"n_envs": 1}}, "is the main env id"),
            "shape": ({"DrillString-v0": 2}, "must be a mapping with n_envs"),
-           "option": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"well_pool": 3}}}, "are options of DrillStringWells-v0")}
+           "option": ({"DrillString-v0": {"n_envs": 1, "env_kwargs": {"well_pool": 3}}}, "are options of DrillStringWells-v0"),
+           "id": ({"Nope-v0": {"n_envs": 1}}, "env_mix: Nope-v0: 'Nope-v0' is not registered")}
     for name, (mix, msg) in bad.items():
         err = _main_error(capsys, args(_mix_section(tmp_path, mix), tmp_path / name))
         assert msg in err, (name, err)

@@ -219,7 +219,7 @@ def resolve_env_mix(env_id: str, env_kwargs: dict[str, Any], n_envs: int, mix: d
         kw = dict(part["env_kwargs"])
         differ = sorted(k for k in AGENT_OPTIONS if k in kw and k in env_kwargs and kw[k] != env_kwargs[k])
         if differ:
-            raise UsageError(f"env_mix: {part_id}: {', '.join(differ)} differ from env_kwargs: options of the agent (how it acts "
+            raise UsageError(f"env_mix: {part_id}: {', '.join(differ)} {'differs' if len(differ) == 1 else 'differ'} from env_kwargs: options of the agent (how it acts "
                              f"and what it observes) must be the same for every part; leave them out, the part takes env_kwargs'")
         kw = {**{k: env_kwargs[k] for k in AGENT_OPTIONS if k in env_kwargs}, **kw}
         check_env_kwargs(part_id, kw, f"env_mix: {part_id}: env_kwargs")
@@ -355,7 +355,8 @@ def check_env_kwargs(env_id: str, env_kwargs: dict[str, Any], what: str = "env_k
 
     if env_id not in gym.registry:
         ids = [k for k in gym.registry if k.startswith("DrillString")]
-        raise UsageError(f"--env-id {env_id!r} is not registered (drill-env ids: {', '.join(ids)})")
+        where = "--env-id" if what in ("env_kwargs", "--eval-env-kwargs") else what.removesuffix(": env_kwargs") + ":"
+        raise UsageError(f"{where} {env_id!r} is not registered (drill-env ids: {', '.join(ids)})")
     kw = dict(env_kwargs)
     mes = kw.pop("max_episode_steps", None)
     if mes is not None and (not isinstance(mes, int) or isinstance(mes, bool) or mes < 1):
