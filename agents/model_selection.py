@@ -162,13 +162,21 @@ def plot_selection(result: Mapping[str, Any], path: str | Path) -> None:
     s = result["selected"]
     if s["steps"] is not None and s["iqm"] is not None:
         ax.plot(s["steps"] / 1e6, s["iqm"], "o", mfc="none", mec="k", ms=16, mew=2, label="selected")
-    ax.axhline(1.0, color="k", lw=0.8, ls="--")
-    ax.axhline(0.0, color="grey", lw=0.8, ls=":")
     v = result["validation"]
+    _finish(fig, ax, f"{Path(result['run']).name}: validation ({len(v['groups'])} groups x {v['episodes']} episodes, "
+                     f"seed offset {v['seed_offset']})", path, labels=False)
+
+
+def _finish(fig: Any, ax: Any, title: str, path: str | Path, labels: bool = True) -> None:
+    """The reference lines (1: the best classical controller, 0: constant set-points), axes, title,
+    legend; saved to ``path``."""
+    import matplotlib.pyplot as plt
+
+    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="best classical controller" if labels else None)
+    ax.axhline(0.0, color="grey", lw=0.8, ls=":", label="constant set-points" if labels else None)
     ax.set_xlabel("training steps [millions]")
     ax.set_ylabel("normalised return, IQM")
-    ax.set_title(f"{Path(result['run']).name}: validation ({len(v['groups'])} groups x {v['episodes']} episodes, "
-                 f"seed offset {v['seed_offset']})", fontsize=9)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -196,18 +204,9 @@ def plot_selections(results: list[Mapping[str, Any]], path: str | Path) -> None:
         s = res["selected"]
         if s["steps"] is not None and s["iqm"] is not None:
             ax.plot(s["steps"] / 1e6, s["iqm"], "o", mfc="none", mec=f"C{k}", ms=14, mew=2)
-    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="best classical controller")
-    ax.axhline(0.0, color="grey", lw=0.8, ls=":", label="constant set-points")
     v = results[0]["validation"] if results else {"groups": [], "episodes": 0, "seed_offset": 0}
-    ax.set_xlabel("training steps [millions]")
-    ax.set_ylabel("normalised return, IQM")
-    ax.set_title(f"validation ({len(v['groups'])} groups x {v['episodes']} episodes, seed offset {v['seed_offset']}); "
-                 f"circled: selected", fontsize=9)
-    ax.legend(fontsize=8, loc="lower right")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish(fig, ax, f"validation ({len(v['groups'])} groups x {v['episodes']} episodes, seed offset {v['seed_offset']}); "
+                     f"circled: selected", path)
 
 
 def format_result(result: Mapping[str, Any]) -> str:
