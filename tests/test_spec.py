@@ -43,7 +43,6 @@ def test_observation_layout_is_unchanged_and_derived_from_the_spec():
     assert core.observation_names() == [n for n, _ in LAYOUT] + ctx and core.observation_names(False) == [n for n, _ in LAYOUT[:10]] + ctx
     assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction", *ctx)}
     assert spec.context_indices() == list(range(19, 24)) and spec.context_indices(False) == list(range(10, 15))
-    assert (core.SCALE_OMEGA, core.SCALE_TORQUE, core.SCALE_WOB, core.SCALE_VELOCITY, core.SCALE_DOC) == (10.0, 1000.0, 10e3, 0.01, 1e-3)
     assert spec.measured_indices() == [0, 1, 2, 3] + list(range(10, 19)) and spec.measured_indices(False) == [0, 1, 2, 3]
     assert OBS_SCALES == dict(LAYOUT + CONTEXT)
     for downhole, n in ((True, 24), (False, 15)):
@@ -65,7 +64,8 @@ def test_controllers_decode_observations_through_the_spec():
 
 
 def test_reward_terms_and_metrics_come_from_the_spec():
-    assert K.TERMS == spec.TERM_NAMES and K.METRICS == spec.METRIC_NAMES
+    # the order the kernel writes (kept by hand beside its code) is the spec's
+    assert K._WRITTEN_TERMS == spec.TERM_NAMES and K._WRITTEN_METRICS == spec.METRIC_NAMES
     env = gym.make("DrillStringLumped-v0", w_rop=1.5, w_action=0.3, bounce_penalty=7.0)
     ep = env.unwrapped.physics.ep
     for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):

@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drill_env import integrator as ig
 from drill_env.config import AUTO_DT_INTERVAL, ConfigError, auto_time_step, load_config, make_config
 from drill_env.fem import build_model, critical_time_step, steady_state
 from drill_env.system import DrillSystem
@@ -224,8 +223,16 @@ def test_runaway_and_stall_criteria():
 
 
 def test_warmup_check_replicates_env_criterion():
+    # the generator's check and DrillString-v0's warm-up, on the same pinned scenario, find the first
+    # stick in the same 1 s chunk: the env's warm-up ends warmup_settle after it
+    import gymnasium as gym
+
     cfg = load_config(ROOT / "configs" / "paper.yaml", top={"mode": "top_drive"})
     res = warmup_check(cfg, 60.0, 15.0, 0.75)
     assert res.sticks and 0 < res.first_stick_s <= 150 and math.isfinite(res.dominant_hz)
     assert res.dominant_hz == pytest.approx(torsional_frequencies(cfg, 1)[0], rel=0.15)
-    assert ig.A_STUCK >= 0
+    env = gym.make("DrillString-v0")
+    pinned = {"rpm": 60.0, "wob_kn": 15.0, "perturbation": 0.75, "epsilon_mpa": cfg.rock.epsilon / 1e6, "mu": cfg.rock.mu}
+    _, info = env.reset(seed=0, options=pinned)
+    assert info["warmup_status"] == "stick-slip" and info["warmup_attempts"] == 1
+    assert info["warmup_time"] == pytest.approx(res.first_stick_s + env.unwrapped.config.warmup_settle, abs=1e-6)

@@ -34,13 +34,6 @@ RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",) + REALISM_KEYS
 #: their common warm-up, pinned scenarios
 WARM_CACHE_SIZE = 80
 
-# observation scales (drill_env.envs.spec.SCALES)
-SCALE_OMEGA = spec.SCALES["speed"]  # rad/s (95.5 rpm)
-SCALE_TORQUE = spec.SCALES["torque"]  # N m
-SCALE_WOB = spec.SCALES["force"]  # N
-SCALE_VELOCITY = spec.SCALES["velocity"]  # m/s (36 m/h)
-SCALE_DOC = spec.SCALES["depth_of_cut"]  # m per revolution
-
 
 class Physics:
     """The drilling system and kernel parameters of one environment configuration.
