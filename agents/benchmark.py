@@ -842,6 +842,43 @@ def _output_problem(a: argparse.Namespace) -> str | None:
 
 
 @user_errors("python -m agents.benchmark")
+def _main_from_json(p: argparse.ArgumentParser, a: argparse.Namespace) -> int:
+    """``--from-json``: combine earlier outputs and report them (nothing runs)."""
+    ignored = [opt for opt, given in (("--model", a.model), ("--rules", a.rules), ("--ablate-context", a.ablate_context),
+                                      ("--groups", a.groups is not None)) if given]
+    if ignored:
+        p.error(f"{', '.join(ignored)}: --from-json runs nothing (it combines earlier outputs)")
+    problem = _output_problem(a)
+    if problem:
+        p.error(problem)
+    try:
+        doc = _combine(a.from_json)
+        pols = next(iter(doc["groups"].values()))
+        check_report_options(a.pool, a.goal, list(pols), any(x.get("kind") == "controller" for x in pols.values()))
+    except ValueError as exc:
+        p.error(str(exc))
+    old = any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values())
+    _report(p, a, doc["groups"], doc["suite"], "note: some summaries come from drill-env 0.3.0 or earlier and hold no "
+            "per-episode values: their aggregate uses the group means and has no interval" if old else None)
+    return 0
+
+
+def _selected_groups(p: argparse.ArgumentParser, a: argparse.Namespace) -> list[Group]:
+    """The groups of ``--suite`` that ``--groups`` names (each once), else all of them."""
+    suite = SUITES[a.suite]
+    if a.groups is None:
+        return list(suite.values())
+    names = [g.strip() for g in a.groups.split(",") if g.strip()]
+    unknown = [g for g in names if g not in suite]
+    if unknown or not names:
+        p.error(f"--groups {a.groups!r}: unknown group(s) {', '.join(map(repr, unknown)) or '(none given)'} "
+                f"(groups of --suite {a.suite}: {', '.join(suite)})")
+    twice = sorted({g for g in names if names.count(g) > 1})
+    if twice:
+        p.error(f"--groups {a.groups!r}: {', '.join(twice)} given twice (each group runs once)")
+    return [suite[g] for g in names]
+
+
 def main(argv: Iterable[str] | None = None) -> int:
 
     from .evaluate import format_table
@@ -849,36 +886,8 @@ def main(argv: Iterable[str] | None = None) -> int:
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
     if a.from_json:
-        ignored = [opt for opt, given in (("--model", a.model), ("--rules", a.rules), ("--ablate-context", a.ablate_context),
-                                          ("--groups", a.groups is not None)) if given]
-        if ignored:
-            p.error(f"{', '.join(ignored)}: --from-json runs nothing (it combines earlier outputs)")
-        problem = _output_problem(a)
-        if problem:
-            p.error(problem)
-        try:
-            doc = _combine(a.from_json)
-            pols = next(iter(doc["groups"].values()))
-            check_report_options(a.pool, a.goal, list(pols), any(x.get("kind") == "controller" for x in pols.values()))
-        except ValueError as exc:
-            p.error(str(exc))
-        old = any("per_episode" not in pol for pols in doc["groups"].values() for pol in pols.values())
-        _report(p, a, doc["groups"], doc["suite"], "note: some summaries come from drill-env 0.3.0 or earlier and hold no "
-                "per-episode values: their aggregate uses the group means and has no interval" if old else None)
-        return 0
-    suite = SUITES[a.suite]
-    if a.groups is not None:
-        names = [g.strip() for g in a.groups.split(",") if g.strip()]
-        unknown = [g for g in names if g not in suite]
-        if unknown or not names:
-            p.error(f"--groups {a.groups!r}: unknown group(s) {', '.join(map(repr, unknown)) or '(none given)'} "
-                    f"(groups of --suite {a.suite}: {', '.join(suite)})")
-        twice = sorted({g for g in names if names.count(g) > 1})
-        if twice:
-            p.error(f"--groups {a.groups!r}: {', '.join(twice)} given twice (each group runs once)")
-        groups = [suite[g] for g in names]
-    else:
-        groups = list(suite.values())
+        return _main_from_json(p, a)
+    groups = _selected_groups(p, a)
     if a.episodes < 1:
         p.error(f"--episodes {a.episodes}: must be at least 1")
     if a.seed_offset < 0 or a.seed_offset + a.episodes > SEED_BLOCK:
