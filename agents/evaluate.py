@@ -302,9 +302,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 @user_errors("python -m agents.evaluate")
+def _checked_env_options(a: argparse.Namespace) -> tuple[str, dict[str, Any], Any, dict[str, Any] | None]:
+    """(env id, env options, their EnvConfig, tuning options or None) of the command line, each checked
+    with a clear message (``max_episode_steps`` is gym.make's time limit, not an env option; the wells
+    env's own options too, without drawing a pool): ``ValueError`` naming the option."""
+    from drill_env.config import ConfigError
+    from drill_env.envs.config import make_env_config
+    from drill_env.registration import WELLS_ENV_ID
+
+    env_kwargs = _parse_env_kwargs(a.env_kwargs)
+    env_id = a.env_id or DEFAULT_ENV_ID
+    try:
+        ecfg = make_env_config(**env_options(env_kwargs))
+        if env_id == WELLS_ENV_ID:
+            from drill_env.envs.wells_env import check_wells_env_kwargs
+
+            check_wells_env_kwargs(env_kwargs)
+    except ConfigError as exc:
+        raise ValueError(f"--env-kwargs: {exc}") from None
+    tune_kwargs = _parse_env_kwargs(a.tune_env_kwargs, "--tune-env-kwargs") if a.tune_env_kwargs else None
+    if tune_kwargs:
+        try:
+            make_env_config(**env_options({**env_kwargs, **tune_kwargs}))
+        except ConfigError as exc:
+            raise ValueError(f"--tune-env-kwargs: {exc}") from None
+    return env_id, env_kwargs, ecfg, tune_kwargs
+
+
 def main(argv: Iterable[str] | None = None) -> int:
     from drill_env._cli import figure_problem, output_file_problem
-    from drill_env.config import ConfigError
 
     p = build_parser()
     a = p.parse_args(None if argv is None else list(argv))
@@ -321,36 +347,15 @@ def main(argv: Iterable[str] | None = None) -> int:
     if problem:
         p.error(problem)
     try:
-        env_kwargs = _parse_env_kwargs(a.env_kwargs)
-        env_id = a.env_id or DEFAULT_ENV_ID
         from drill_env.envs.config import make_env_config
 
-        # validate the env options with a clear message (max_episode_steps is gym.make's time limit, not an env option)
-        try:
-            ecfg = make_env_config(**env_options(env_kwargs))
-        except ConfigError as exc:
-            raise ValueError(f"--env-kwargs: {exc}") from None
-        from drill_env.registration import WELLS_ENV_ID
-
-        if env_id == WELLS_ENV_ID:  # its own options too (a pool by number is not drawn here)
-            from drill_env.envs.wells_env import check_wells_env_kwargs
-
-            try:
-                check_wells_env_kwargs(env_kwargs)
-            except ConfigError as exc:
-                raise ValueError(f"--env-kwargs: {exc}") from None
+        env_id, env_kwargs, ecfg, tune_kwargs = _checked_env_options(a)
         names = resolve_controllers(a.controllers, ecfg)
         if a.controllers.strip() == "all":
             if not ecfg.downhole:
                 print("note: 'all' leaves out the controllers that need the downhole observation set (downhole=False)", file=sys.stderr)
             if ecfg.rig == "top_drive" and ecfg.drive != "stiff":
                 print(f"note: drive={ecfg.drive!r}: 'all' keeps only the controllers that do not act through the stiff drive", file=sys.stderr)
-        tune_kwargs = _parse_env_kwargs(a.tune_env_kwargs, "--tune-env-kwargs") if a.tune_env_kwargs else None
-        if tune_kwargs:
-            try:
-                make_env_config(**env_options({**env_kwargs, **tune_kwargs}))
-            except ConfigError as exc:
-                raise ValueError(f"--tune-env-kwargs: {exc}") from None
         entries = [controller_entry(c, env_id, env_kwargs, tune_kwargs) for c in names]
         if a.algo and len(a.algo) not in (1, len(a.model)):
             raise ValueError(f"give --algo once or once per --model ({len(a.model)} models, {len(a.algo)} --algo)")
