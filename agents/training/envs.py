@@ -59,11 +59,7 @@ def _mixture_parts(cfg: dict[str, Any], n_total: int, main_kwargs: dict[str, Any
     mix = cfg.get("env_mix") or {}
     if not mix:
         return [(cfg["env_id"], n_total, main_kwargs)]
-    shares = {k: p["n_envs"] for k, p in mix.items()}
-    if n_total == cfg["n_envs"]:
-        rows = shares
-    else:  # the evaluation batch: the same proportions
-        rows = {k: max(1, round(n_total * v / cfg["n_envs"])) for k, v in shares.items()}
+    rows = {k: max(1, round(n_total * p["n_envs"] / cfg["n_envs"])) for k, p in mix.items()}  # the configured rows at n_envs
     n_main = max(1, n_total - sum(rows.values()))
     return [(cfg["env_id"], n_main, main_kwargs)] + [(k, rows[k], mix[k]["env_kwargs"]) for k in mix]
 
