@@ -252,7 +252,10 @@ def critical_time_step(cfg: DrillConfig, kind: str | None = None) -> float:
         if w <= 0:
             continue
         c = alpha + beta * w * w
-        out = min(out, (-c + math.sqrt(c * c + 4 * w * w)) / (w * w))
+        step = (-c + math.sqrt(c * c + 4 * w * w)) / (w * w)
+        if not math.isfinite(step):  # c * c overflows (a damping no material has): the same value, 4 / (c + √(c² + 4ω²))
+            step = 4.0 / (c + math.sqrt(c * c + 4 * w * w)) if math.isfinite(c) else 0.0
+        out = min(out, step)
     return out
 
 

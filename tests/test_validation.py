@@ -406,3 +406,12 @@ def test_simulate_says_the_index_of_a_short_run_was_not_measured(tmp_path, capsy
     assert main(["--duration", "5", "--out", str(tmp_path / "r.npz"), "--no-progress"]) == 0
     out = capsys.readouterr().out
     assert "stick-slip index not measured" in out and "stick-slip index 0." not in out
+
+
+@pytest.mark.parametrize("over", [{"damping.beta_torsional": 1e300}, {"damping.beta_axial": 1e300}, {"damping.alpha_torsional": 1e300},
+                                  {"damping.beta_torsional": 1e150}])
+def test_a_damping_that_overflows_the_stability_limit_is_refused(over):
+    # the critical step (-c + sqrt(c^2 + 4 w^2)) / w^2 was nan for c^2 beyond float range and counted as
+    # no limit: beta_torsional = 1e300 ran forever (the blades swept an astronomic angle), beta_axial = 1e300 gave NaN
+    with pytest.raises(ConfigError, match="above the explicit integrator's stability limit"):
+        make_config(**over)
