@@ -39,7 +39,10 @@ def fast(n: int = EXAMPLES):
 
 
 def slow(n: int = SLOW_EXAMPLES):
-    return settings(max_examples=n, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture], database=None)
+    # derandomized too: CI runs the same examples every time (a random draw found a configuration that
+    # hung the kernel, fixed since; a hang inside numba code cannot be interrupted by the time bound)
+    return settings(max_examples=n, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+                    database=None)
 
 
 # ------------------------------------------------------------------ values: good, bad and odd
