@@ -35,6 +35,15 @@ if TYPE_CHECKING:
 __all__ = ["ConcatVecEnv", "SB3VecEnv", "make_sb3_mixture", "make_sb3_vec_env"]
 
 
+def _rows(indices: int | Iterable[int] | None, n: int) -> list[int]:
+    """The rows that SB3's ``indices`` argument names in a batch of ``n`` (None: every row)."""
+    if indices is None:
+        return list(range(n))
+    if isinstance(indices, (int, np.integer)):
+        return [int(indices)]
+    return list(indices)
+
+
 class SB3VecEnv(VecEnv):
     """A :class:`DrillStringVectorEnv` seen as a Stable-Baselines3 ``VecEnv``."""
 
@@ -112,11 +121,7 @@ class SB3VecEnv(VecEnv):
         return [None] * self.num_envs
 
     def _idx(self, indices):
-        if indices is None:
-            return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
-        return indices
+        return _rows(indices, self.num_envs)
 
 
 def make_sb3_vec_env(env_id: str = "DrillString-v0", num_envs: int = 8, seed: int | None = None, torch_threads: int | None = 1,
@@ -237,11 +242,7 @@ class ConcatVecEnv(VecEnv):
         return [im for p in self.parts for im in p.get_images()]
 
     def _idx(self, indices):
-        if indices is None:
-            return range(self.num_envs)
-        if isinstance(indices, (int, np.integer)):
-            return [int(indices)]
-        return list(indices)
+        return _rows(indices, self.num_envs)
 
 
 def make_sb3_mixture(parts: Sequence[tuple[str, int, dict[str, Any]]], seed: int | None = None,
