@@ -208,8 +208,9 @@ class NoContext:
             raise ValueError(f"{policy.name}: --ablate-context needs a model trained with observation normalisation on an env "
                              f"that names its observation entries")
         model_names = names if policy.obs_index is None else [names[i] for i in policy.obs_index]
-        self.index = np.array([names.index(c) for c in CONTEXT_NAMES], dtype=np.intp)
-        self.values = np.array([policy.obs_mean[model_names.index(c)] for c in CONTEXT_NAMES], dtype=np.float32)
+        seen = [c for c in CONTEXT_NAMES if c in model_names]  # an older model reads fewer of them
+        self.index = np.array([names.index(c) for c in seen], dtype=np.intp)
+        self.values = np.array([policy.obs_mean[model_names.index(c)] for c in seen], dtype=np.float32)
         self.name = policy.name + ABLATED_SUFFIX
 
     def reset(self) -> None:

@@ -38,6 +38,8 @@ from .fem import build_model, natural_frequencies, steady_state
 from .metrics import dominant_frequency
 from .system import DrillSystem
 from .units import rpm_to_rad
+from .torque_drag import torque_drag
+from .wellbore import path_summary
 
 __all__ = [
     "INCH",
@@ -353,7 +355,7 @@ def well_context(cfg: DrillConfig, f1_hz: float | None = None) -> dict[str, floa
     rows ``well_*``; SI units): string length [m], drill-pipe torsional impedance ``ζ_p = J_p √(G ρ)``
     [N m s/rad], first torsional natural frequency of the finite-element string with the top held
     [Hz] (consistent mass, whatever the env's ``model``), weight of the BHA in air ``ρ A_b L_b g``
-    [N] and bit radius [m]. ``f1_hz`` spares the eigenvalue problem when it is known."""
+    [N], bit radius [m] and the well plan's entries (:func:`well_plan_context`). ``f1_hz`` spares the eigenvalue problem when it is known."""
     c = derived_constants(cfg)
     if f1_hz is None:
         f1_hz = float(natural_frequencies(cfg.replace(top={"mode": "imposed"}), mass="consistent", kind="fe")["torsional_hz"][0])
@@ -363,7 +365,21 @@ def well_context(cfg: DrillConfig, f1_hz: float | None = None) -> dict[str, floa
         "well_f1": float(f1_hz),
         "well_bha_weight": float(c.M_b * cfg.operation.gravity),
         "well_bit_radius": float(cfg.bit.radius),
+        **well_plan_context(cfg),
     }
+
+
+def well_plan_context(cfg: DrillConfig) -> dict[str, float]:
+    """The well-plan entries of the well context: the path's largest inclination [rad]
+    (:func:`drill_env.wellbore.path_summary`) and the soft-string surface torque of the string
+    rotating off bottom with the kinetic wall friction [N m] (:func:`drill_env.torque_drag.torque_drag`,
+    independent of the rotary speed). Both are 0 for a vertical well (``wellbore`` absent)."""
+    if cfg.wellbore is None:
+        return {"well_max_inclination": 0.0, "well_off_bottom_torque": 0.0}
+    secs = [(x.length, cfg.material.rho * x.area * cfg.g_eff, x.r_outer) for x in cfg.string.sections]
+    rot = torque_drag(cfg.wellbore.stations, secs, cfg.wellbore.friction_kinetic, rotary_speed=1.0)
+    return {"well_max_inclination": math.radians(path_summary(cfg.wellbore.stations)["max_inclination_deg"]),
+            "well_off_bottom_torque": rot.surface_torque}
 
 
 def _size_name(table: dict[str, Any], r_outer: float, r_inner: float) -> str | None:

@@ -331,13 +331,16 @@ def test_context_ablation_replaces_only_the_context_with_the_training_means():
     ab = B.NoContext(Spy(), env)
     obs, _ = env.reset(seed=3)
     names = env.unwrapped.obs_names
-    ctx = [names.index(c) for c in CONTEXT_NAMES]
+    model_names = [names[i] for i in pol.obs_index]  # the model predates the well plan's entries
+    known = [c for c in CONTEXT_NAMES if c in model_names]
+    assert known == list(CONTEXT_NAMES[:5])
+    ctx = [names.index(c) for c in known]
     rest = [i for i in range(len(names)) if i not in ctx]
     a_full, _ = pol.predict(obs)
     a_abl, _ = ab.predict(obs)
     got = seen[-1]
     np.testing.assert_array_equal(got[rest], obs[rest])
-    np.testing.assert_allclose(got[ctx], pol.obs_mean[ctx], rtol=1e-6)
+    np.testing.assert_allclose(got[ctx], pol.obs_mean[[model_names.index(c) for c in known]], rtol=1e-6)
     assert not np.allclose(obs[ctx], got[ctx])  # the paper string is not the training pool's mean well
     assert a_full.shape == a_abl.shape == (2,)
     assert ab.name.endswith(B.ABLATED_SUFFIX)

@@ -77,14 +77,14 @@ def test_spaces_and_types():
     obs, info = env.reset(seed=3)
     assert env.observation_space.dtype == np.float32 and env.action_space.dtype == np.float32
     assert np.all(np.isfinite(env.observation_space.low)) and np.all(np.isfinite(env.observation_space.high))
-    assert obs.shape == (24,) and env.observation_space.contains(obs)
+    assert obs.shape == (26,) and env.observation_space.contains(obs)
     o, r, te, tr, inf = env.step(env.action_space.sample())
     assert type(r) is float and type(te) is bool and type(tr) is bool
     for k in ("reward_rop", "reward_fluctuation", "reward_stuck", "reward_speed_deviation", "reward_action", "reward_off_bottom", "reward_backward", "reward_bounce",
               "stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction"):
         assert k in inf
     assert r == pytest.approx(sum(v for k, v in inf.items() if k.startswith("reward_")))
-    assert gym.make(LUMPED, downhole=False).observation_space.shape == (15,)
+    assert gym.make(LUMPED, downhole=False).observation_space.shape == (17,)
 
 
 # ------------------------------------------------------------------ determinism
@@ -228,7 +228,7 @@ def test_sb3_adapter_ppo_smoke():
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, verbose=0, seed=0)
     model.learn(256)
     obs = venv.reset()
-    assert obs.shape == (2, 24)
+    assert obs.shape == (2, 26)
     venv.close()
 
 
@@ -244,7 +244,7 @@ def test_subproc_vec_env_with_module_prefix():
     obs = venv.reset()
     for _ in range(20):
         obs, r, d, _ = venv.step(np.zeros((2, 2), np.float32))
-    assert obs.shape == (2, 24) and np.isfinite(r).all()
+    assert obs.shape == (2, 26) and np.isfinite(r).all()
     venv.close()
 
 

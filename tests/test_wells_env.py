@@ -28,8 +28,9 @@ def test_context_block_of_the_paper_string_by_hand(paper):
     assert zeta_p == pytest.approx(302, abs=1)
     M_b = m.rho * math.pi * (0.0762**2 - 0.0286**2) * 200.0
     assert M_b == pytest.approx(25075, rel=2e-3)
-    want = [1200.0 / 1000.0, zeta_p / 300.0, 0.448 / 0.5, M_b * 9.81 / 100e3, 0.108 / 0.1]
-    for downhole, idx in ((True, slice(19, 24)), (False, slice(10, 15))):
+    # a vertical well: no inclination, no wall torque
+    want = [1200.0 / 1000.0, zeta_p / 300.0, 0.448 / 0.5, M_b * 9.81 / 100e3, 0.108 / 0.1, 0.0, 0.0]
+    for downhole, idx in ((True, slice(19, 26)), (False, slice(10, 17))):
         env = gym.make("DrillStringLumped-v0", downhole=downhole)  # the context is the string's, whatever the model
         obs, info = env.reset(seed=0)
         assert env.unwrapped.obs_names[idx] == CTX
@@ -38,9 +39,39 @@ def test_context_block_of_the_paper_string_by_hand(paper):
         np.testing.assert_array_equal(obs2[idx], obs[idx])  # constant over the episode
         assert info["well"]["length_m"] == 1200.0 and info["well"]["f1_hz"] == pytest.approx(0.448, abs=5e-4)
     # the scales are documented in the spec rows (and so in the docstring's observation table)
-    assert [spec.observation(n).scale for n in CTX] == [1000.0, 300.0, 0.5, 100e3, 0.1]
-    assert all(spec.observation(n).added == "0.2" and not spec.observation(n).measured for n in CTX)
+    assert [spec.observation(n).scale for n in CTX] == [1000.0, 300.0, 0.5, 100e3, 0.1, 0.5 * math.pi, 10e3]
+    assert [spec.observation(n).added for n in CTX] == ["0.2"] * 5 + ["0.3"] * 2
+    assert not any(spec.observation(n).measured for n in CTX)
     assert all(f"``{n}``" in drill_env.envs.DrillStringEnv.__doc__ for n in CTX)
+
+
+
+def test_context_block_of_a_deviated_well_has_the_plan():
+    # d1: 45 deg tangent; the soft-string rotating off-bottom torque integrated here by hand (midpoint
+    # sums along the path, not the reference's ODE solver): tension from the bit up, dF/ds = w cos(inc)
+    # (no axial sliding), torque dT/ds = mu N r with N = |F dt/ds + w (e_z - t_z t)|
+    from drill_env.wellbore import min_curvature
+
+    cfg = load_config("configs/wells/d1_build_hold_3000m.yaml")
+    env = gym.make("DrillString-v0", config=cfg)
+    ctx = dict(zip(CTX, env.unwrapped.physics.context * np.array([spec.observation(n).scale for n in CTX])))
+    assert ctx["well_max_inclination"] == pytest.approx(math.radians(45.0), rel=1e-12)
+    path = min_curvature(cfg.wellbore.stations)
+    pipe, bha = cfg.string.sections
+    n, h = 30_000, 1e-3
+    ds = cfg.string.length / n
+    mid = cfg.string.length - ds * (np.arange(n) + 0.5)  # from the bit up
+    t = path.at(mid)[1]
+    dt = (path.at(mid + h)[1] - path.at(mid - h)[1]) / (2 * h)
+    in_pipe = mid < pipe.length
+    w = np.where(in_pipe, pipe.area, bha.area) * cfg.material.rho * cfg.g_eff
+    r = np.where(in_pipe, pipe.r_outer, bha.r_outer)
+    F_mid = np.cumsum(ds * w * t[:, 2]) - 0.5 * ds * w * t[:, 2]  # tension at each midpoint (0 at the bit)
+    N = np.linalg.norm(F_mid[:, None] * dt + w[:, None] * (np.array([0.0, 0.0, 1.0]) - t[:, 2:3] * t), axis=1)
+    T = float(np.sum(ds * cfg.wellbore.friction_kinetic * N * r))
+    assert ctx["well_off_bottom_torque"] == pytest.approx(T, rel=1e-6)
+    assert ctx["well_off_bottom_torque"] == pytest.approx(15686, abs=1)  # the well file's header
+    env.close()
 
 
 def test_describe_config_names_table_sizes():
@@ -186,7 +217,7 @@ def test_sb3_adapter_takes_the_wells_batch(small_pool):
 
     venv = make_sb3_vec_env(WELLS, num_envs=2, seed=0, well_pool=small_pool, max_episode_steps=5)
     obs = venv.reset()
-    assert obs.shape == (2, 24)
+    assert obs.shape == (2, 26)
     for _ in range(5):
         obs, rew, done, infos = venv.step(np.zeros((2, 2)))
     assert done.all() and all("terminal_observation" in i for i in infos) and np.isfinite(rew).all()

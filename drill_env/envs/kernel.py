@@ -102,7 +102,8 @@ E_SCALES = {"speed": E_S_OM, "torque": E_S_T, "force": E_S_W, "velocity": E_S_V,
 _WRITTEN_OBS = ("top_drive_speed", "surface_torque", "hook_load_wob", "block_velocity", "rig_speed_setpoint", "prev_action_speed",
                 "prev_action_wob", "nominal_speed", "nominal_wob", "speed_deviation_avg", "bit_speed_min", "bit_speed_mean",
                 "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction", "off_bottom_fraction",
-                "well_length", "well_pipe_impedance", "well_f1", "well_bha_weight", "well_bit_radius")
+                "well_length", "well_pipe_impedance", "well_f1", "well_bha_weight", "well_bit_radius", "well_max_inclination",
+                "well_off_bottom_torque")
 _WRITTEN_TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
 _WRITTEN_METRICS = ("interval_stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bit_rpm_mean", "rig_rpm_setpoint",
                     "surface_wob_kn", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction")

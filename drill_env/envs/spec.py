@@ -15,6 +15,7 @@ The numba kernel (:mod:`drill_env.envs.kernel`) writes the entries in the order 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Iterable
 
 __all__ = [
@@ -60,6 +61,8 @@ SCALES: dict[str, float] = {
     "frequency": 0.5,  # Hz
     "bha_weight": 100e3,  # N
     "radius": 0.1,  # m
+    "inclination": 0.5 * math.pi,  # rad (a horizontal hole reads 1)
+    "wall_torque": 10e3,  # N m
 }
 
 
@@ -139,6 +142,10 @@ OBSERVATIONS: tuple[Observation, ...] = (
     Observation("well_bha_weight", "weight of the bottom-hole assembly in air, ρ A_b L_b g", "N", "bha_weight", _S, False,
                 added="0.2", context=True),
     Observation("well_bit_radius", "bit radius a", "m", "radius", _S, False, added="0.2", context=True),
+    Observation("well_max_inclination", "largest inclination of the well path (0: vertical)", "rad", "inclination", _S, False,
+                added="0.3", context=True),
+    Observation("well_off_bottom_torque", "soft-string surface torque rotating off bottom, kinetic wall friction (0: vertical)",
+                "N m", "wall_torque", _S, False, added="0.3", context=True),
 )
 
 TERMS: tuple[RewardTerm, ...] = (
