@@ -50,7 +50,7 @@ Stick-slip boundary (the dashed contour on the map): the 0.5 level of the indica
 a cell whose bit sticks torsionally or leaves the rock in the second half of the run
 (``stuck_fraction > 0`` or ``off_bottom_fraction > 0``), and 0 otherwise
 (:func:`stick_slip_indicator`). The bouncing region is drawn as contours of the time off bottom
-(0.1 % and 10 % of the second half, :data:`drill_env.plotting.OFF_BOTTOM_LEVELS`).
+(0.1 % and 10 % of the second half, :data:`drill_env.sweep.plot.OFF_BOTTOM_LEVELS`).
 
 Resume: each finished cell is appended (one JSON object a line) to the checkpoint
 ``OUT.partial.jsonl``, whose first line holds the settings. A restarted sweep reads the
@@ -82,14 +82,13 @@ packages add theirs through the entry-point group ``drill_env.sweep_controllers`
 Modules: :mod:`~drill_env.sweep.grid` (axes and value specs), :mod:`~drill_env.sweep.registry`
 (controllers), :mod:`~drill_env.sweep.cells` (one cell: task, record, classification),
 :mod:`~drill_env.sweep.run` (executors), :mod:`~drill_env.sweep.store` (resume files and the code
-fingerprint), :mod:`~drill_env.sweep.core` (:func:`sweep`), :mod:`~drill_env.sweep.cli` (the
-command line); the maps are drawn by :func:`drill_env.plotting.plot_sweep`.
+fingerprint), :mod:`~drill_env.sweep.core` (:func:`sweep`), :mod:`~drill_env.sweep.plot` (the maps:
+:func:`plot_sweep`), :mod:`~drill_env.sweep.cli` (the command line).
 """
 
 # numba's on-disk cache is set by ``import drill_env`` (drill_env._numba_cache: a directory keyed on
 # the kernel sources, exported in NUMBA_CACHE_DIR so that spawned processes and Ray workers share it)
 
-from ..plotting import BOUNCED_COLOR, OFF_BOTTOM_LEVELS, STALLED_COLOR, plot_sweep
 from .cells import (
     CELL_KEYS,
     DONE_STATUSES,
@@ -105,6 +104,7 @@ from .cells import (
 from .cli import _parser, main  # noqa: F401  (_parser: the tests read the help)
 from .core import DEFAULT_DURATION, SweepResult, sweep
 from .grid import AXIS_ALIASES, AXIS_ALIASES_INV, Axis, SweepError, make_axis, parse_param, parse_values
+from .plot import BOUNCED_COLOR, OFF_BOTTOM_LEVELS, STALLED_COLOR, plot_sweep
 from .registry import (  # noqa: F401  (_REGISTRY: the tests unregister by hand)
     _REGISTRY,
     ENTRY_POINT_GROUP,

@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from .._cli import output_file_problem
 from ..config import ConfigError, DrillConfig, load_config
 from .cells import T_FROM_FRACTION, blank_record
-from .grid import AXIS_ALIASES, Axis, SweepError, make_axis
+from .grid import AXIS_ALIASES, Axis, SweepError, make_axis, settings_axes
 from .registry import ControllerSpec, Runner, get_controller, resolve_runner, target_name
 from .run import open_executor, run_tasks
 from .store import FORMAT, append_cell, atomic_write, checkpoint_path, json_default, load_previous, open_checkpoint, physics_key
@@ -48,7 +48,7 @@ class SweepResult:
 
     @property
     def axes(self) -> list[Axis]:
-        return [Axis(a["path"], tuple(a["values"])) for a in self.settings["axes"]]
+        return settings_axes(self.settings)
 
     def cell(self, **values: Any) -> dict:
         """The cell at the given values (``wob=15, rpm=60`` or paths as keywords via ``**{...}``)."""
@@ -59,8 +59,8 @@ class SweepResult:
         raise KeyError(values)
 
     def plot(self, path: str | Path | None = None, metric: str = "stick_slip_index", title: str | None = None) -> Figure:
-        """:func:`drill_env.plotting.plot_sweep` of this result."""
-        from ..plotting import plot_sweep
+        """:func:`drill_env.sweep.plot.plot_sweep` of this result."""
+        from .plot import plot_sweep
 
         return plot_sweep(self, path, metric, title)
 

@@ -12,7 +12,7 @@ from ..config import ConfigError, DrillConfig
 
 __all__ = [
     "SweepError", "Axis", "AXIS_ALIASES", "AXIS_ALIASES_INV", "FORMAT_HELP",
-    "parse_values", "parse_param", "make_axis", "swept_axes", "fmt_params",
+    "parse_values", "parse_param", "make_axis", "swept_axes", "settings_axes", "fmt_params",
 ]
 
 AXIS_ALIASES = {"wob": "operation.wob_kn", "rpm": "operation.rpm"}
@@ -221,6 +221,11 @@ def make_axis(path: str, spec: str | float | Sequence, base: DrillConfig) -> Axi
 def swept_axes(axes: Sequence[Axis]) -> list[Axis]:
     """The axes that hold more than one value (those a map or a line plot is drawn over)."""
     return [a for a in axes if len(a.values) > 1]
+
+
+def settings_axes(settings: Mapping[str, Any]) -> list[Axis]:
+    """The axes of a sweep as its settings record them (``settings["axes"]``, grid order)."""
+    return [Axis(a["path"], tuple(a["values"])) for a in settings["axes"]]
 
 
 def fmt_params(params: Mapping[str, Any]) -> str:
