@@ -222,69 +222,18 @@ def sweep(
         "sample_dt": float(sample_dt), "options": dict(controller_options or {}),
     }, strict, log)
 
-    # ---- resume
-    done: dict[str, dict] = {}
-    ck = None
-    if out is not None:
-        out = Path(out)
-        problem = output_file_problem(out, "out", make_parents=True)
-        if problem:
-            raise SweepError(problem)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        ck = checkpoint_path(out)
-        if restart:
-            for p in (out, ck):
-                if p.exists():
-                    p.unlink()
-        else:
-            done = load_previous(out, settings, tasks)
-    by_index = {c["index"]: c for c in cells}
-    todo = []
-    for t in tasks:
-        old = done.get(physics_key(settings["config"], t["params"])) if done else None
-        if old is None:
-            todo.append(t)
-            continue
-        # the old cell, placed in this grid (its axes may differ)
-        by_index[t["index"]] = {**old, "index": t["index"], "params": dict(t["params"])}
+    out = Path(out) if out is not None else None
+    ck = _prepare_out(out, restart)
+    done = load_previous(out, settings, tasks) if out is not None and not restart else {}
+    by_index, todo = _reuse(cells, tasks, done, settings)
     resumed = len(tasks) - len(todo)
     if resumed:
         log(f"resuming: {resumed} of {len(tasks)} cells already computed, {len(todo)} to run")
-
-    # ---- run
     n_workers = workers or (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
-    fh = open_checkpoint(ck, settings) if ck is not None and todo else None
-    bar = None
-    if progress and todo:
-        from tqdm.auto import tqdm
-
-        where = n_workers if backend == "local" or not ray_address else "cluster"
-        bar = tqdm(total=len(todo), unit="cell", desc=f"sweep {base.model} {duration:g} s ({backend}, {where})", file=sys.stderr)
-    counts = {"ok": 0, "bounced": 0, "error": 0}
-
-    def on_result(rec: dict) -> None:
-        by_index[rec["index"]] = rec
-        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
-        if fh is not None:
-            append_cell(fh, rec)
-        if bar is not None:
-            bar.update(1)
-            bar.set_postfix(counts, refresh=False)
-
-    t0 = time.perf_counter()
-    used = None
-    try:
-        if todo:
-            with open_executor(backend, len(todo), n_workers, cell=_package().run_cell, ray_workers=workers,
-                               ray_address=ray_address, ray_ship_code=ray_ship_code) as executor:
-                used = executor.slots
-                run_tasks(todo, executor, on_result)
-    finally:
-        if bar is not None:
-            bar.close()
-        if fh is not None:
-            fh.close()
-    wall = time.perf_counter() - t0
+    where = n_workers if backend == "local" or not ray_address else "cluster"
+    desc = f"sweep {base.model} {duration:g} s ({backend}, {where})" if progress else None
+    used, wall = _execute(todo, settings, ck, by_index, desc, backend=backend, n_workers=n_workers, ray_workers=workers,
+                          ray_address=ray_address, ray_ship_code=ray_ship_code)
     result_cells = [by_index[i] for i in range(len(cells))]
     run = {
         "backend": backend,
@@ -304,4 +253,73 @@ def sweep(
         if ck is not None and ck.exists():
             ck.unlink()
     return res
+
+
+def _prepare_out(out: Path | None, restart: bool) -> Path | None:
+    """Check that the result file ``out`` can be written and make its folder; ``restart`` removes
+    the previous result and checkpoint. Returns the checkpoint's path (None: nothing written)."""
+    if out is None:
+        return None
+    problem = output_file_problem(out, "out", make_parents=True)
+    if problem:
+        raise SweepError(problem)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    ck = checkpoint_path(out)
+    if restart:
+        for p in (out, ck):
+            if p.exists():
+                p.unlink()
+    return ck
+
+
+def _reuse(cells: list[dict], tasks: list[dict], done: Mapping[str, dict], settings: Mapping) -> tuple[dict[int, dict], list[dict]]:
+    """The cells by index, the finished ones of ``done`` placed in this grid (their axes may differ),
+    and the tasks still to run."""
+    by_index = {c["index"]: c for c in cells}
+    todo = []
+    for t in tasks:
+        old = done.get(physics_key(settings["config"], t["params"])) if done else None
+        if old is None:
+            todo.append(t)
+            continue
+        by_index[t["index"]] = {**old, "index": t["index"], "params": dict(t["params"])}
+    return by_index, todo
+
+
+def _execute(todo: list[dict], settings: Mapping, ck: Path | None, by_index: dict[int, dict], desc: str | None, *,
+             backend: str, n_workers: int, ray_workers: int | None, ray_address: str | None,
+             ray_ship_code: bool) -> tuple[int | None, float]:
+    """Run ``todo``, each record into ``by_index`` and appended to the checkpoint ``ck`` as it comes
+    (a progress bar described by ``desc``, None: no bar). Returns (the executor's slots, wall time [s])."""
+    fh = open_checkpoint(ck, settings) if ck is not None and todo else None
+    bar = None
+    if desc is not None and todo:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(todo), unit="cell", desc=desc, file=sys.stderr)
+    counts = {"ok": 0, "bounced": 0, "error": 0}
+
+    def on_result(rec: dict) -> None:
+        by_index[rec["index"]] = rec
+        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
+        if fh is not None:
+            append_cell(fh, rec)
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(counts, refresh=False)
+
+    t0 = time.perf_counter()
+    used = None
+    try:
+        if todo:
+            with open_executor(backend, len(todo), n_workers, cell=_package().run_cell, ray_workers=ray_workers,
+                               ray_address=ray_address, ray_ship_code=ray_ship_code) as executor:
+                used = executor.slots
+                run_tasks(todo, executor, on_result)
+    finally:
+        if bar is not None:
+            bar.close()
+        if fh is not None:
+            fh.close()
+    return used, time.perf_counter() - t0
 
