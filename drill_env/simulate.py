@@ -288,26 +288,58 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
 def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_energy, op=None) -> SimulationResult:
     """Simulate a system prepared by :func:`_setup` (``op``: an off-bottom or tripping operation of
     :func:`_operation`, None to drill)."""
-    dt = sys_.dt
-    wob = cfg.operation.wob_kn * 1e3
-    omega = rpm_to_rad(cfg.operation.rpm)
-    ramp = 0
-    if op is None:
-        st = sys_.reset_steady(wob, omega, perturbation)
-        control = st.hook_load
-    else:
-        omega = op["omega"]
-        v = op["block_speed"]
-        if op["from_rest"]:
-            st = sys_.reset_off_bottom(0.0, None if v is None else 0.0, perturbation=perturbation)
-            ramp = -(-int(round(1.0 / dt)) // every) * every  # whole samples: the sampling stays regular
-        else:
-            st = sys_.reset_off_bottom(omega, v, perturbation=perturbation)
-        control = st.hook_load if v is None else v
-    n_total = int(round(duration / dt))
-    n_samples = n_total // every
-    out = np.zeros((n_samples, ig.N_CHANNELS))
+    start, omega, control, ramp = _start(cfg, sys_, every, perturbation, op)
     e0 = sys_.mechanical_energy()
+    out = _integrate(cfg, sys_, every, duration, progress, start, omega, control, ramp, op)
+    series = _series(out)
+    status = "bounced" if sys_.stopped else "ok"
+    summary = _summary(sys_.acc, series)
+    meta = {
+        "model": cfg.model,
+        "wob_kn": cfg.operation.wob_kn,
+        "rpm": cfg.operation.rpm,
+        "duration": duration,
+        "dt": sys_.dt,
+        "sample_dt": sample_dt,
+        "perturbation_rad": perturbation,
+        "on_bounce": cfg.numerics.on_bounce,
+        "backward_rotation": cfg.bit.backward_rotation,
+        "bit_radius": cfg.bit.radius,
+        "steady": ({"tob": start.tob, "depth_of_cut": start.depth_of_cut, "rop_m_per_h": start.rop * 3600, "hook_load": start.hook_load}
+                   if op is None else {"hook_load": start.hook_load, "surface_torque": start.surface_torque}),
+        "operation": "drilling" if op is None else op["kind"],
+        "block_speed": None if op is None else op["block_speed"],
+        "config": cfg.to_dict(),
+    }
+    energy = _energy_balance(sys_, e0) if track_energy else {}
+    return SimulationResult(series, status, sys_.time, meta, energy, summary)
+
+
+def _start(cfg, sys_, every, perturbation, op):
+    """Put the system in its starting state: steady drilling, or the off-bottom or tripping motion
+    of ``op`` (from rest: hanging still, the speeds ramped up over the first second). Returns (the
+    starting state, the rig speed [rad/s], the control: hook load [N] or block speed [m/s], the
+    ramp's length in steps, 0 without one)."""
+    if op is None:
+        start = sys_.reset_steady(cfg.operation.wob_kn * 1e3, rpm_to_rad(cfg.operation.rpm), perturbation)
+        return start, rpm_to_rad(cfg.operation.rpm), start.hook_load, 0
+    omega = op["omega"]
+    v = op["block_speed"]
+    ramp = 0
+    if op["from_rest"]:
+        start = sys_.reset_off_bottom(0.0, None if v is None else 0.0, perturbation=perturbation)
+        ramp = -(-int(round(1.0 / sys_.dt)) // every) * every  # whole samples: the sampling stays regular
+    else:
+        start = sys_.reset_off_bottom(omega, v, perturbation=perturbation)
+    return start, omega, start.hook_load if v is None else v, ramp
+
+
+def _integrate(cfg, sys_, every, duration, progress, start, omega, control, ramp, op) -> np.ndarray:
+    """Advance the system over ``duration`` (or to a bounce that stops it) at constant controls after
+    the ramp; returns the kernel's samples, one row every ``every`` steps."""
+    dt = sys_.dt
+    n_total = int(round(duration / dt))
+    out = np.zeros((n_total // every, ig.N_CHANNELS))
     # chunks of whole samples, so the progress bar moves and the sampling stays regular
     chunk = max(every, (n_total // 200) // every * every)
     done = 0
@@ -322,8 +354,8 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
         if done < ramp:  # from rest: the speeds ramp up over the first second
             n = min(n, ramp - done)
             f0, f1 = done / ramp, (done + n) / ramp
-            c0 = st.hook_load if op["block_speed"] is None else f0 * control
-            c1 = st.hook_load if op["block_speed"] is None else f1 * control
+            c0 = start.hook_load if op["block_speed"] is None else f0 * control
+            c1 = start.hook_load if op["block_speed"] is None else f1 * control
             taken = sys_.advance(n, f1 * omega, c1, omega_sp_start=f0 * omega, hook_start=c0, out=out[row:],
                                  out_every=every, reset_stats=False)
         else:
@@ -336,42 +368,24 @@ def _run(cfg, sys_, every, duration, sample_dt, perturbation, progress, track_en
             break
     if bar is not None:
         bar.close()
-    series = _series(out[:row])
-    status = "bounced" if sys_.stopped else "ok"
-    summary = _summary(sys_.acc, series)
-    meta = {
-        "model": cfg.model,
-        "wob_kn": cfg.operation.wob_kn,
-        "rpm": cfg.operation.rpm,
-        "duration": duration,
-        "dt": dt,
-        "sample_dt": sample_dt,
-        "perturbation_rad": perturbation,
-        "on_bounce": cfg.numerics.on_bounce,
-        "backward_rotation": cfg.bit.backward_rotation,
-        "bit_radius": cfg.bit.radius,
-        "steady": ({"tob": st.tob, "depth_of_cut": st.depth_of_cut, "rop_m_per_h": st.rop * 3600, "hook_load": st.hook_load}
-                   if op is None else {"hook_load": st.hook_load, "surface_torque": st.surface_torque}),
-        "operation": "drilling" if op is None else op["kind"],
-        "block_speed": None if op is None else op["block_speed"],
-        "config": cfg.to_dict(),
+    return out[:row]
+
+
+def _energy_balance(sys_, e0: dict) -> dict:
+    """The run's energy terms (the kernel's sums) and the change of the mechanical energy since ``e0``."""
+    sc = sys_.scalars
+    e1 = sys_.mechanical_energy()
+    return {
+        "rig": float(sc[ig.S_E_RIG]),
+        "hook": float(sc[ig.S_E_HOOK]),
+        "gravity_work": float(sc[ig.S_E_GRAV]),
+        "damping": float(sc[ig.S_E_DAMP]),
+        "bit": float(sc[ig.S_E_BIT]),
+        "wall": float(sc[ig.S_E_WALL]),  # string-wall friction (0 in a vertical well)
+        "kinetic_change": e1["kinetic"] - e0["kinetic"],
+        "strain_change": e1["strain"] - e0["strain"],
+        "gravity_change": e1["gravity"] - e0["gravity"],
     }
-    energy = {}
-    if track_energy:
-        sc = sys_.scalars
-        e1 = sys_.mechanical_energy()
-        energy = {
-            "rig": float(sc[ig.S_E_RIG]),
-            "hook": float(sc[ig.S_E_HOOK]),
-            "gravity_work": float(sc[ig.S_E_GRAV]),
-            "damping": float(sc[ig.S_E_DAMP]),
-            "bit": float(sc[ig.S_E_BIT]),
-            "wall": float(sc[ig.S_E_WALL]),  # string-wall friction (0 in a vertical well)
-            "kinetic_change": e1["kinetic"] - e0["kinetic"],
-            "strain_change": e1["strain"] - e0["strain"],
-            "gravity_change": e1["gravity"] - e0["gravity"],
-        }
-    return SimulationResult(series, status, sys_.time, meta, energy, summary)
 
 
 def _series(out: np.ndarray) -> dict[str, np.ndarray]:
