@@ -85,56 +85,19 @@ def torque_drag(
     bit_torque: the torque on bit [N m].
     points: output points per arc or section piece.
     """
-    st = np.asarray(stations, dtype=float)
+    survey = np.asarray(stations, dtype=float)
     secs = [(float(a), float(b), float(c)) for a, b, c in sections]
     L = sum(s[0] for s in secs)
-    if abs(L - st[-1, 0]) > 1e-6 * max(L, 1.0):
-        raise ValueError(f"the sections' length {L:g} m does not match the last station's MD {st[-1, 0]:g} m")
+    if abs(L - survey[-1, 0]) > 1e-6 * max(L, 1.0):
+        raise ValueError(f"the sections' length {L:g} m does not match the last station's MD {survey[-1, 0]:g} m")
+    string = _SoftString(survey, secs, friction, float(axial_speed), float(rotary_speed))
     # breakpoints: stations and section joints
-    joints = np.cumsum([0.0] + [s[0] for s in secs])
-    cuts = np.unique(np.concatenate([st[:, 0], joints]))
-    tans = [_unit(inc, azi) for _, inc, azi in st]
-
-    def arc(s: float):
-        j = min(max(int(np.searchsorted(st[:, 0], s, side="right")) - 1, 0), st.shape[0] - 2)
-        t1, t2 = tans[j], tans[j + 1]
-        dL = st[j + 1, 0] - st[j, 0]
-        b = math.acos(max(-1.0, min(1.0, float(np.dot(t1, t2)))))
-        f = (s - st[j, 0]) / dL
-        if b < 1e-12:
-            return t1.copy(), np.zeros(3)
-        sb = math.sin(b)
-        t = (math.sin((1 - f) * b) * t1 + math.sin(f * b) * t2) / sb
-        dt = (b / dL) * (-math.cos((1 - f) * b) * t1 + math.cos(f * b) * t2) / sb
-        return t, dt
-
-    def section(s: float):
-        k = min(max(int(np.searchsorted(joints, s, side="right")) - 1, 0), len(secs) - 1)
-        return secs[k]
-
-    vs, ws = float(axial_speed), float(rotary_speed)
-    ez = np.array([0.0, 0.0, 1.0])
-
-    def normal(s: float, F: float, w: float) -> tuple[float, np.ndarray]:
-        t, dt = arc(s)
-        n = F * dt + w * (ez - t[2] * t)
-        return float(np.linalg.norm(n)), t
-
-    def rhs(s, y, mid):
-        F = y[0]
-        _, w, r = section(mid)
-        N, t = normal(s, F, w)
-        sl = math.hypot(vs, r * ws)
-        a = vs / sl if sl > 0 else 0.0
-        b = r * ws / sl if sl > 0 else 0.0
-        mu = friction if sl > 0 else 0.0
-        return [-w * t[2] + mu * N * a, -mu * N * r * b]
-
+    cuts = np.unique(np.concatenate([survey[:, 0], string.joints]))
     y = np.array([-float(bit_force), float(bit_torque)])
     S, Fs, Ts, Ns = [], [], [], []
     for hi, lo in zip(cuts[::-1][:-1], cuts[::-1][1:]):
         mid = 0.5 * (hi + lo)
-        sol = solve_ivp(rhs, (hi, lo), y, method="DOP853", rtol=rtol, atol=1e-9, args=(mid,),
+        sol = solve_ivp(string.rhs, (hi, lo), y, method="DOP853", rtol=rtol, atol=1e-9, args=(mid,),
                         t_eval=np.linspace(hi, lo, points))
         if not sol.success:
             raise RuntimeError(f"soft-string integration failed on [{lo:g}, {hi:g}] m: {sol.message}")
@@ -142,12 +105,65 @@ def torque_drag(
         S.append(sol.t)
         Fs.append(sol.y[0])
         Ts.append(sol.y[1])
-        _, w, _ = section(mid)
-        Ns.append(np.array([normal(s, F, w)[0] for s, F in zip(sol.t, sol.y[0])]))
+        _, w, _ = string.section(mid)
+        Ns.append(np.array([string.normal(s, F, w)[0] for s, F in zip(sol.t, sol.y[0])]))
     s = np.concatenate(S)[::-1]
     order = np.argsort(s, kind="stable")
     return TorqueDrag(s[order], np.concatenate(Fs)[::-1][order], np.concatenate(Ts)[::-1][order],
                       np.concatenate(Ns)[::-1][order])
+
+
+_EZ = np.array([0.0, 0.0, 1.0])  # down
+
+
+class _SoftString:
+    """The string along the minimum-curvature path of a survey, and the equations of its tension and
+    torque (the module docstring) at a sliding velocity ``(vs, ws)`` [m/s, rad/s]."""
+
+    def __init__(self, survey: np.ndarray, secs: list[tuple[float, float, float]], friction: float, vs: float, ws: float) -> None:
+        self.survey = survey  # rows [MD m, inclination deg, azimuth deg]
+        self.secs = secs  # (length m, buoyed weight per length N/m, contact radius m) from the rig down
+        self.joints = np.cumsum([0.0] + [x[0] for x in secs])  # section ends [m MD]
+        self.tans = [_unit(inc, azi) for _, inc, azi in survey]
+        self.friction, self.vs, self.ws = friction, vs, ws
+
+    def arc(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The path's unit tangent ``t(s)`` and its derivative ``t'(s)`` at measured depth ``s``."""
+        md = self.survey[:, 0]
+        j = min(max(int(np.searchsorted(md, s, side="right")) - 1, 0), md.size - 2)
+        t1, t2 = self.tans[j], self.tans[j + 1]
+        dL = md[j + 1] - md[j]
+        b = math.acos(max(-1.0, min(1.0, float(np.dot(t1, t2)))))
+        f = (s - md[j]) / dL
+        if b < 1e-12:
+            return t1.copy(), np.zeros(3)
+        sb = math.sin(b)
+        t = (math.sin((1 - f) * b) * t1 + math.sin(f * b) * t2) / sb
+        dt = (b / dL) * (-math.cos((1 - f) * b) * t1 + math.cos(f * b) * t2) / sb
+        return t, dt
+
+    def section(self, s: float) -> tuple[float, float, float]:
+        """The section at measured depth ``s``."""
+        k = min(max(int(np.searchsorted(self.joints, s, side="right")) - 1, 0), len(self.secs) - 1)
+        return self.secs[k]
+
+    def normal(self, s: float, F: float, w: float) -> tuple[float, np.ndarray]:
+        """The contact force per length ``N`` under tension ``F`` and weight ``w`` per length, and the tangent."""
+        t, dt = self.arc(s)
+        n = F * dt + w * (_EZ - t[2] * t)
+        return float(np.linalg.norm(n)), t
+
+    def rhs(self, s: float, y: np.ndarray, mid: float) -> list[float]:
+        """``(dF/ds, dT/ds)`` on the piece whose midpoint is ``mid`` (its section)."""
+        F = y[0]
+        _, w, r = self.section(mid)
+        N, t = self.normal(s, F, w)
+        vs, ws = self.vs, self.ws
+        sl = math.hypot(vs, r * ws)
+        a = vs / sl if sl > 0 else 0.0
+        b = r * ws / sl if sl > 0 else 0.0
+        mu = self.friction if sl > 0 else 0.0
+        return [-w * t[2] + mu * N * a, -mu * N * r * b]
 
 
 #: the chart's well: the paper string (1200 m) in a build-and-hold path, 60° at 30° azimuth
