@@ -197,7 +197,7 @@ class MaterialConfig(_Frozen):
         return self
 
 
-#: configuration keys that once existed, and what replaced them (a file or override naming one is refused)
+#: configuration keys that are refused, each with what to write instead (a file or override naming one fails)
 REMOVED_KEYS = {
     "bit.backward_axial": "was removed in drill-env 0.3: the contact at the bit is unilateral in every regime (a bit "
                           "turning backwards is held axially while pushed down and rises while pulled up; docs/MODEL.md). "
@@ -417,6 +417,17 @@ class DrillConfig(_Frozen):
 
     @model_validator(mode="after")
     def _physics(self) -> DrillConfig:
+        """The checks across fields, in this order: the string in the hole and its mesh, the
+        weights, the well path, the time step."""
+        self._check_string()
+        self._check_weights()
+        if self.wellbore is not None:
+            self._check_wellbore()
+        self._check_step()
+        return self
+
+    def _check_string(self) -> None:
+        """The string fits in the hole, its mesh is not too fine, the mud is lighter than the steel."""
         secs = self.string.sections
         widest = max(range(len(secs)), key=lambda i: secs[i].r_outer)
         if secs[widest].r_outer >= self.bit.radius:
@@ -436,6 +447,9 @@ class DrillConfig(_Frozen):
                 f"string density material.rho = {self.material.rho} kg/m^3 (valid range: "
                 f"0 <= mud_density < {self.material.rho})"
             )
+
+    def _check_weights(self) -> None:
+        """Some weight-on-bit drills and leaves a positive hook load, and ``operation.wob_kn`` is one."""
         wfs = wear_flat_threshold(self.bit.radius, self.bit.wear_flat_length, self.rock.sigma)
         if self.operation.wob_kn * 1e3 <= wfs:
             raise ValueError(
@@ -458,28 +472,33 @@ class DrillConfig(_Frozen):
                 f"weight {weight / 1e3:.4g} kN, so the hook load would be negative "
                 f"(valid range: {wfs / 1e3:.4g} < wob_kn < {weight / 1e3:.4g})"
             )
-        if self.wellbore is not None:
-            md = self.wellbore.stations[-1][0]
-            L = self.string.length
-            if abs(md - L) > LENGTH_TOLERANCE * max(L, 1.0):
-                raise ValueError(
-                    f"the string's measured length {L:g} m (the sum of string.sections.*.length: "
-                    f"{' + '.join(f'{x.length:g}' for x in secs)}) does not match the well path's last station "
-                    f"wellbore.stations.{len(self.wellbore.stations) - 1} at MD = {md:g} m (valid: equal to within "
-                    f"{LENGTH_TOLERANCE:g} of the length; the bit is at the end of the path)"
-                )
-            if self.model != "fe":
-                raise ValueError(
-                    f"wellbore is given with model = {self.model!r}: the soft-string contact needs the finite-element "
-                    f"string (valid: model = 'fe', or no wellbore)"
-                )
-            if self.numerics.on_bounce == "stop":
-                raise ValueError(
-                    "numerics.on_bounce = 'stop' is given with a wellbore: a run that stops at a lift-off keeps the state "
-                    "before the step, which the wall friction's projection does not allow (valid: on_bounce = 'continue' "
-                    "with a wellbore)"
-                )
-        # the explicit integrator's stability limit (computed from the assembled mesh)
+
+    def _check_wellbore(self) -> None:
+        """The path ends where the string does, on the finite-element string, which drills on through a lift-off."""
+        md = self.wellbore.stations[-1][0]
+        L = self.string.length
+        if abs(md - L) > LENGTH_TOLERANCE * max(L, 1.0):
+            raise ValueError(
+                f"the string's measured length {L:g} m (the sum of string.sections.*.length: "
+                f"{' + '.join(f'{x.length:g}' for x in self.string.sections)}) does not match the well path's last station "
+                f"wellbore.stations.{len(self.wellbore.stations) - 1} at MD = {md:g} m (valid: equal to within "
+                f"{LENGTH_TOLERANCE:g} of the length; the bit is at the end of the path)"
+            )
+        if self.model != "fe":
+            raise ValueError(
+                f"wellbore is given with model = {self.model!r}: the soft-string contact needs the finite-element "
+                f"string (valid: model = 'fe', or no wellbore)"
+            )
+        if self.numerics.on_bounce == "stop":
+            raise ValueError(
+                "numerics.on_bounce = 'stop' is given with a wellbore: a run that stops at a lift-off keeps the state "
+                "before the step, which the wall friction's projection does not allow (valid: on_bounce = 'continue' "
+                "with a wellbore)"
+            )
+
+    def _check_step(self) -> None:
+        """``numerics.dt: auto`` resolved, the step within the explicit integrator's stability limit
+        (computed from the assembled mesh) and its cost bounded."""
         dt_crit = critical_time_step(self)
         limit = self.numerics.stability_safety * dt_crit
         if self.numerics.dt == "auto":
@@ -490,7 +509,7 @@ class DrillConfig(_Frozen):
                 f"limit for this mesh ({self.numerics.stability_safety:g} × critical step "
                 f"{dt_crit:.4g} s; valid range: 0 < dt <= {limit:.4g} s); refine dt or coarsen the mesh"
             )
-        n_el = total if self.model == "fe" else 2
+        n_el = sum(x.elements for x in self.string.sections) if self.model == "fe" else 2
         rate = n_el / self.numerics.dt
         if rate > MAX_STEP_RATE:
             raise ValueError(
@@ -499,7 +518,6 @@ class DrillConfig(_Frozen):
                 f"(valid range: elements / dt <= {MAX_STEP_RATE:g}); coarsen the mesh (a finer one also needs a smaller "
                 f"step) or take a larger dt"
             )
-        return self
 
     # ---- derived quantities -------------------------------------------------------------
     @property
@@ -515,7 +533,7 @@ class DrillConfig(_Frozen):
     def to_dict(self) -> dict[str, Any]:
         d = self.model_dump(mode="json")
         if d.get("wellbore") is None:
-            d.pop("wellbore", None)  # a vertical well dumps as it always did
+            d.pop("wellbore", None)  # a vertical well: the dump has no wellbore key
         return d
 
     def to_yaml(self) -> str:
