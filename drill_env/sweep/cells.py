@@ -137,10 +137,10 @@ def stick_slip_indicator(cell: Mapping) -> float:
     """1 if the cell sticks torsionally or leaves the rock in the second half of its run
     (``stuck_fraction > 0`` or ``off_bottom_fraction > 0``) or stopped at a bounce
     (``on_bounce: stop``), 0 if it does neither, NaN if it was not computed (invalid/error)."""
-    st = cell.get("status")
-    if st == "bounced":
+    status = cell.get("status")
+    if status == "bounced":
         return 1.0
-    if st != "ok" or cell.get("stuck_fraction") is None:
+    if status != "ok" or cell.get("stuck_fraction") is None:
         return float("nan")
     return 1.0 if cell["stuck_fraction"] > 0 or (cell.get("off_bottom_fraction") or 0.0) > 0 else 0.0
 
@@ -148,11 +148,11 @@ def stick_slip_indicator(cell: Mapping) -> float:
 def off_bottom_value(cell: Mapping) -> float:
     """The cell's fraction of time off bottom over the second half (1 for a run stopped at a bounce,
     NaN if not computed)."""
-    st = cell.get("status")
-    if st == "bounced":
+    status = cell.get("status")
+    if status == "bounced":
         return 1.0
     v = cell.get("off_bottom_fraction")
-    return float("nan") if st != "ok" or v is None else float(v)
+    return float("nan") if status != "ok" or v is None else float(v)
 
 
 def metric_value(cell: Mapping, metric: str, duration: float) -> float:

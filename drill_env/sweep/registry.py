@@ -65,7 +65,8 @@ class ControllerSpec:
 
 
 _REGISTRY: dict[str, ControllerSpec] = {}
-# names the controllers of agents/ have or once had: a hint that a plug-in is missing, not a typo
+# names of controllers that a plug-in provides (agents/ and the usual families): asked for and not
+# installed, the error explains how a controller plugs in instead of reporting a typo
 _PLANNED = ("soft_torque", "soft_speed", "z_torque", "ztorque", "pi", "pid", "torsional_absorber", "rl", "ppo", "sac", "td3")
 
 
