@@ -333,6 +333,10 @@ def _kick(v, dt_m, f, first):
         v[i] += dt_m[i] * f[i]
 
 
+#: Newton steps of the wall-slip solve in :func:`_kick_wall` (its docstring gives the accuracy)
+WALL_ITERATIONS = 2
+
+
 @njit(cache=True, error_model="numpy", fastmath=True)
 def _kick_wall(va, wt, ma, mt, ia, it, fa, ft, sa, cx, cy, cz, gx, gy, gz, rr, mu_s, mu_k, dt):
     """Free velocities with the soft-string wall friction, one pass over the nodes (a deviated well).
@@ -348,16 +352,21 @@ def _kick_wall(va, wt, ma, mt, ia, it, fa, ft, sa, cx, cy, cz, gx, gy, gz, rr, m
       rest at the start of the step (``v = ω = 0`` exactly) and the kinetic one otherwise.
     * Otherwise slip with the kinetic force ``μ_k N`` along ``s⁺``:
       ``s⁺_k = s_f,k λ/(λ + a_k)`` with ``a_k = dt μ_k N/m_k`` and ``λ = |s⁺|`` the root of
-      ``Σ s_f,k²/(λ + a_k)² = 1``, convex and decreasing in ``λ``: Newton's method from the lower bound
-      ``max(0, |s_f| − max a_k)``, whose iterates rise to the root without overshoot. The bound lies
-      within ``|a_2 − a_1|`` of the root (the tangential mass is 0.5–1 times the axial one), so a fixed
-      six iterations suffice: over 200 000 sampled slips with mass ratios 0.5–2 and speeds 1e-3 to 1e4
-      times ``a``, the largest error is 5e-13 of ``λ + max a_k`` (2e-16 in 99.9 % of them).
+      ``Σ s_f,k²/(λ + a_k)² = 1``. It is found as the trust-region step's multiplier is (Moré and
+      Sorensen): Newton's method on ``1/√(Σ s_f,k²/(λ + a_k)²) − 1``, which is exactly linear in ``λ``
+      when ``a_1 = a_2`` and nearly so for the tangential-to-axial mass ratios of a tube (0.5–1);
+      written without reciprocals, one step is one square root and one division. It starts from the
+      root's expansion in ``a/|s_f|`` to second order, ``λ ≈ |s_f| − ā + 3 w_1 w_2 (a_1 − a_2)²/(2 |s_f|)``
+      (``w_k = s_f,k²/|s_f|²``, ``ā = Σ w_k a_k``), bounded below by ``|s_f| − max a_k``, and takes
+      ``WALL_ITERATIONS`` = 2 steps: over 200 000 sampled slips (mass ratios 0.5–2, speeds 1e-3 to
+      1e4 times ``a``) the root is within 1e-15 of ``λ + max a_k`` whenever ``|s_f| > 2 max a_k``, 2e-11
+      for ``1.2–2 max a_k`` and 9e-9 for the slips that barely leave stick (``|s_f| < 1.2 max a_k``).
 
     The loop has no branch (stick and slip are both computed and one is selected; ``error_model="numpy"``
     drops the division checks, ``fastmath`` lets the dissipation's sum be vectorised), so it runs on
-    SIMD lanes: about 5.5× the vertical step's cost on the paper mesh instead of 11× for a branching
-    loop iterated to convergence. It is not inlined: inlined, its loop slowed the vertical path (which never
+    SIMD lanes: about 2.6× the vertical step's cost on the paper mesh (``benchmarks/bench_sim.py
+    --deviated``; 5.5× with Newton's method on the equation itself and 11× for a branching loop
+    iterated to convergence). It is not inlined: inlined, its loop slowed the vertical path (which never
     calls it) by a third on the lumped model (``benchmarks/bench_sim.py``).
 
     Returns the friction's dissipation over the step, ``dt μ_k N |s⁺|`` summed over the nodes [J]."""
@@ -387,17 +396,24 @@ def _kick_wall(va, wt, ma, mt, ia, it, fa, ft, sa, cx, cy, cz, gx, gy, gz, rr, m
         a2 = it[i] * fN * r * r + tiny
         s1 = vf
         s2 = r * wf
-        lam = max(math.sqrt(s1 * s1 + s2 * s2) - max(a1, a2), 0.0)
-        for _ in range(6):
+        q1 = s1 * s1
+        q2 = s2 * s2
+        inv = 1.0 / (q1 + q2 + tiny)
+        ns = math.sqrt(q1 + q2)
+        da = a1 - a2
+        lam = max(ns - (q1 * a1 + q2 * a2) * inv + 1.5 * q1 * q2 * da * da * inv * inv * ns * inv, ns - max(a1, a2), 0.0)
+        for _ in range(WALL_ITERATIONS):
             d1 = lam + a1
             d2 = lam + a2
-            q1 = s1 * s1 / (d1 * d1)
-            q2 = s2 * s2 / (d2 * d2)
-            h = q1 + q2 - 1.0
-            dh = -2.0 * (q1 / d1 + q2 / d2) - tiny
-            lam = max(lam - h / dh, 0.0)
-        va[i] = 0.0 if stick else vf * (lam / (lam + a1))
-        wt[i] = 0.0 if stick else wf * (lam / (lam + a2))
+            u1 = s1 * d2
+            u2 = s2 * d1
+            nn = u1 * u1 + u2 * u2
+            lam = max(lam + nn * (math.sqrt(nn) - d1 * d2) / (u1 * u1 * d2 + u2 * u2 * d1 + tiny), 0.0)
+        d1 = lam + a1
+        d2 = lam + a2
+        c = lam / (d1 * d2)
+        va[i] = 0.0 if stick else vf * (c * d2)
+        wt[i] = 0.0 if stick else wf * (c * d1)
         e += 0.0 if stick else dt * fN * lam
     return e
 

@@ -486,3 +486,48 @@ def test_the_wall_projection_is_coulomb_friction_at_the_end_of_step_velocity():
     assert e == pytest.approx(dis, rel=1e-11)
     stuck = (va[1:] == 0) & (wt[1:] == 0)
     assert 0.05 < stuck.mean() < 0.95  # both branches exercised
+
+
+def test_the_wall_slip_solve_is_accurate_near_stick_and_exact_away_from_it():
+    # the fixed two Newton steps of _kick_wall against the root by bisection: the friction impulse of a
+    # slipping node is dt mu_k N to 1e-15 once |s_f| > 2 max a_k and to 9e-9 just past stick (the
+    # documented accuracy), pointing against the end-of-step sliding velocity
+    rng = np.random.default_rng(11)
+    n, dt, mu_k = 20_001, 2e-3, 0.3
+    ma = rng.uniform(50, 600, n)
+    ratio = np.exp(rng.uniform(np.log(0.5), np.log(1.0), n))  # tangential / axial mass of a tube
+    rr = rng.uniform(0.05, 0.1, n)
+    mt = ma * ratio * rr**2
+    ia, it = dt / ma, dt / mt
+    N = rng.uniform(100, 5000, n)
+    g = np.zeros((3, n))
+    g[0] = N
+    c = np.zeros((3, n))
+    a1, a2 = ia * mu_k * N, it * mu_k * N * rr**2
+    amax = np.maximum(a1, a2)
+    speed = amax * np.exp(rng.uniform(np.log(1.0), np.log(1e4), n))
+    ang = rng.uniform(0, 2 * np.pi, n)
+    s1, s2 = speed * np.cos(ang), speed * np.sin(ang)
+    v0, w0 = s1.copy(), s2 / rr
+    va, wt = v0.copy(), w0.copy()
+    zero = np.zeros(n)
+    ig._kick_wall(va, wt, ma, mt, ia, it, zero, zero, zero, c[0], c[1], c[2], g[0], g[1], g[2], rr, mu_k, mu_k, dt)
+    slip = ((s1 / a1) ** 2 + (s2 / a2) ** 2 > 1.0)[1:]
+    s1, s2, a1, a2, amax, speed = (x[1:][slip] for x in (s1, s2, a1, a2, amax, speed))
+    lo, hi = np.zeros_like(s1), np.hypot(s1, s2)
+    for _ in range(200):
+        m = 0.5 * (lo + hi)
+        big = s1**2 / (m + a1) ** 2 + s2**2 / (m + a2) ** 2 > 1
+        lo, hi = np.where(big, m, lo), np.where(big, hi, m)
+    lam = np.hypot(va[1:][slip], rr[1:][slip] * wt[1:][slip])
+    err = np.abs(lam - 0.5 * (lo + hi)) / (0.5 * (lo + hi) + amax)
+    far = speed > 2 * amax
+    assert far.sum() > 10_000 and (speed < 1.2 * amax).sum() > 100
+    assert err[far].max() < 1e-15 * 4 and err.max() < 9e-9
+    assert err[~far].max() > 1e-13  # the near-stick slips are the hard ones (the check can tell them apart)
+    # the impulse (m_k times the velocity change, i.e. dt mu_k N times (ds_k / a_k)) points along s+:
+    # (ds / a) x (s+ / lam) = 0 to the rounding of ds = s_f - s+ (about eps |s_f| / a; a direction taken
+    # from s_f instead of s+ would be off by about a / |s_f|)
+    sp1, sp2 = va[1:][slip], rr[1:][slip] * wt[1:][slip]
+    u1, u2 = (s1 - sp1) / a1, (s2 - sp2) / a2
+    assert np.all(np.abs((u1 * sp2 - u2 * sp1) / lam) < 1e-14 * (10 + speed / amax))
