@@ -165,6 +165,34 @@ def test_invalid_render_mode_and_actions():
 
 
 # ------------------------------------------------------------------ batched env and SB3
+def test_batch_refuses_steps_after_a_failed_step_until_reset():
+    from gymnasium.error import ResetNeeded
+
+    venv = gym.make_vec(LUMPED, num_envs=3, vectorization_mode="vector_entry_point", warmup=False)
+    venv.reset(seed=0)
+    ok = np.zeros((3, 2), np.float32)
+    venv.step(ok)
+    bad = ok.copy()
+    bad[1, 0] = np.nan
+    with pytest.raises(ValueError, match=r"sub-environments \[1\] are not finite.*inconsistent"):
+        venv.step(bad)
+    for _ in range(2):  # the others were stepped: every step is refused, a valid one too
+        with pytest.raises(ResetNeeded, match=r"sub-environments \[1\].*inconsistent, call reset"):
+            venv.step(ok)
+    obs, _ = venv.reset(seed=0)
+    venv.step(ok)  # a reset makes the batch consistent again
+    # every row failing steps none of them: the batch stays consistent
+    with pytest.raises(ValueError, match="no sub-environment was stepped"):
+        venv.step(np.full((3, 2), np.inf, np.float32))
+    venv.step(ok)
+    # a single env is a one-row batch: its failed step steps nothing, and it goes on
+    env = gym.make(LUMPED, warmup=False).unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="not finite"):
+        env.step(np.array([np.nan, 0.0], np.float32))
+    env.step(np.zeros(2, np.float32))
+
+
 def test_batched_equals_single():
     n, T, limit = 2, 120, 50
     for eid in IDS:

@@ -314,7 +314,7 @@ def test_knobs_are_drawn_uniformly_over_whole_intervals_after_every_other_draw()
     assert {k for k, _ in seen} == {2, 3, 4, 5} and {k for _, k in seen} == {0, 1, 2, 3}
     # the buffers hold the largest values
     u = env.unwrapped
-    assert u._es.size == K.X_SIZE + 2 * 5 and u._dbuf.shape[0] == 4
+    assert u._es.size == K.X_SIZE + 2 * 5 and u.batch.dbuf.shape[1] == 4
     assert u.physics.ep[K.E_LATENCY] == 5 and u.physics.ep[K.E_DELAY] == 3
 
 

@@ -167,7 +167,7 @@ def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool, realis
         b_rew.append(rew)
         b_final.append([info["final_obs"][i] if (te | tr)[i] else None for i in range(n)])
         b_knobs.append([tuple(info["reset"][q][i] for q in KNOBS) if (te | tr)[i] else None for i in range(n)])
-    wells = {int(k) for k in venv.unwrapped._dims[:, 0]}
+    wells = {int(k) for k in venv.unwrapped.batch.dims[:, 0]}
     assert len(wells) >= 2  # strings of different sizes in one batch
     for i in range(n):
         env = gym.make(WELLS, **kw)
@@ -196,12 +196,12 @@ def test_drawn_knobs_stay_per_sub_env_on_a_shared_physics(small_pool):
     _, infos = venv.reset(seed=4)
     assert tuple(infos["telemetry_delay"]) != tuple(infos["telemetry_delay"][::-1])  # different draws
     for i in range(2):
-        es = venv._es[i]
+        es = venv.batch.es[i]
         assert (es[K.X_LATENCY] * 0.05, es[K.X_DELAY] * 0.05, es[K.X_NOISE]) == pytest.approx(
             (infos["setpoint_latency"][i], infos["telemetry_delay"][i], infos["obs_noise"][i]), abs=1e-12)
-        np.testing.assert_array_equal(venv._ep[i], ep)
+        np.testing.assert_array_equal(venv.batch.ep[i], ep)
     np.testing.assert_array_equal(ph.ep, ep)
-    assert ep[K.E_LATENCY] == 3 and ep[K.E_DELAY] == 5 and venv._dbuf.shape[1] == 6
+    assert ep[K.E_LATENCY] == 3 and ep[K.E_DELAY] == 5 and venv.batch.dbuf.shape[1] == 6
     # the single env on the same well: the drawn values are reported, pinned values hold
     env = gym.make(WELLS, **kw)
     _, info = env.reset(seed=4)

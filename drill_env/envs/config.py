@@ -10,6 +10,7 @@ its value and the valid range. The configuration is fixed once the environment i
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -18,8 +19,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationIn
 
 from ..config import ConfigError, DrillConfig, _format_error, _is_numeric, reject_bool
 
-__all__ = ["EnvConfig", "default_env_config", "make_env_config", "SCENARIO_LIMITS", "REALISM_KNOBS", "check_scenario_value",
-           "whole_intervals"]
+__all__ = ["EnvConfig", "WellsOptions", "default_env_config", "make_env_config", "make_wells_options", "split_wells_kwargs",
+           "SCENARIO_LIMITS", "REALISM_KNOBS", "WELLS_OPTIONS", "MAX_POOL", "check_scenario_value", "whole_intervals"]
 
 Range = tuple[float, float]
 
@@ -272,3 +273,80 @@ def make_env_config(**kwargs: Any) -> EnvConfig:
         return EnvConfig(**kwargs)
     except ValidationError as exc:
         raise ConfigError(_format_error(exc, EnvConfig, "invalid DrillString environment option")) from None
+
+
+#: largest well pool drawn by number (each well takes about 0.3 s to draw)
+MAX_POOL = 4096
+
+
+def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo or (hi is not None and value > hi):
+        rng = f"{lo} <= {name} <= {hi}" if hi is not None else f"an integer >= {lo}"
+        raise ValueError(f"{name} = {value!r} must be an integer (valid: {rng})")
+    return int(value)
+
+
+class WellsOptions(BaseModel):
+    """The options of ``DrillStringWells-v0`` beside :class:`EnvConfig`: where its wells come from.
+    Checked on their own here; against the env's options (and a pool file read) by
+    :func:`drill_env.envs.wells_env.check_wells_options`."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=True)
+
+    well_ranges: dict[str, Any] | None = Field(
+        None, description="a dict overriding the generator's ranges (drill_env.wells.DEFAULT_RANGES), e.g. {'depth_m': [1000, 2000]}")
+    physics_cache: int = Field(4, description="how many wells' physics are kept (at least the pool), an integer >= 1")
+    well_pool: int | str | Path | list[Any] | None = Field(
+        None, description=f"a number of wells (1 to {MAX_POOL}) drawn once, a pool file (save_pool), a list of "
+                          "drill_env.wells.Well, or None (a new well every episode)")
+    well_pool_seed: int = Field(0, description="the seed of a pool drawn by number, an integer >= 0")
+    start_phases: int = Field(8, description="start phases of a pooled well's episodes, an integer from 1 to 64")
+
+    @field_validator("physics_cache", "well_pool_seed", "start_phases", mode="before")
+    @classmethod
+    def _whole(cls, value: Any, info: ValidationInfo) -> int:
+        lo, hi = {"physics_cache": (1, None), "well_pool_seed": (0, None), "start_phases": (1, 64)}[info.field_name]
+        return _check_int(info.field_name, value, lo, hi)
+
+    @field_validator("well_ranges", mode="before")
+    @classmethod
+    def _ranges(cls, value: Any) -> dict[str, Any] | None:
+        if value is None:
+            return None
+        if not isinstance(value, Mapping):
+            raise ValueError(f"well_ranges must be a dict of generator ranges, got {type(value).__name__}")
+        return {k: tuple(v) if isinstance(v, list) else v for k, v in value.items()}
+
+    @field_validator("well_pool", mode="before")
+    @classmethod
+    def _pool(cls, value: Any) -> Any:
+        from ..wells import Well
+
+        number = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+        if value is None or isinstance(value, (str, Path)):
+            return value
+        if number and 1 <= value <= MAX_POOL:
+            return int(value)
+        if not number and isinstance(value, Sequence) and value and all(isinstance(w, Well) for w in value):
+            return list(value)
+        raise ValueError(f"well_pool = {value!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
+                         f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
+                         f"a non-empty list of drill_env.wells.Well, or None")
+
+
+#: the keywords of the wells env that are not :class:`EnvConfig` options
+WELLS_OPTIONS: tuple[str, ...] = tuple(WellsOptions.model_fields)
+
+
+def make_wells_options(**kwargs: Any) -> WellsOptions:
+    """Validate the wells env's own keywords; a bad one raises :class:`ConfigError` naming it and its valid values."""
+    try:
+        return WellsOptions(**kwargs)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, WellsOptions, "invalid DrillStringWells-v0 option")) from None
+
+
+def split_wells_kwargs(kwargs: Mapping[str, Any]) -> tuple[WellsOptions, dict[str, Any]]:
+    """The wells options (validated) and the rest of the keywords of ``DrillStringWells-v0``."""
+    rest = dict(kwargs)
+    return make_wells_options(**{k: rest.pop(k) for k in WELLS_OPTIONS if k in rest}), rest

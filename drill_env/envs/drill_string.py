@@ -8,15 +8,17 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.error import ResetNeeded
 
-from .. import integrator as ig
 from . import kernel as K
+from .batch import EnvBatch, FixedPhysics, PhysicsSource, step_info
 from .config import make_env_config
 from .core import Physics
 from .render import Renderer
-from .spec import INFO_ALIASES, TERM_KEYS, fill_docstring
+from .spec import fill_docstring
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
+
+    from ..system import DrillSystem
 
 __all__ = ["DrillStringEnv", "bad_action_message"]
 
@@ -279,55 +281,60 @@ class DrillStringEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
 
-    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, render_mode: str | None = None, source: PhysicsSource | None = None, **kwargs: Any) -> None:
+        """``kwargs``: the options (:class:`~drill_env.envs.config.EnvConfig`). ``source``: where the
+        episodes get their physics (default: :class:`~drill_env.envs.batch.FixedPhysics` of the
+        options; ``DrillStringWells-v0`` gives a :class:`~drill_env.envs.wells_env.WellSource`, which
+        holds the options)."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r} is not supported (valid: None, 'human', 'rgb_array')")
-        self.config = make_env_config(**kwargs)
-        ph = self._initial_physics()
+        if source is None:
+            source = FixedPhysics(make_env_config(**kwargs))
+        elif kwargs:
+            raise TypeError(f"the options {sorted(kwargs)} go to the physics source, not beside it")
+        self.config = source.ecfg
+        self.batch = EnvBatch(source, 1)
+        ph = self.physics
         self.render_mode = render_mode
         self.observation_space = ph.observation_space()
         self.action_space = ph.action_space()
         self.obs_names = ph.obs_names()
-        self._obs = np.zeros(ph.n_obs, np.float32)
-        self._terms = np.zeros(K.N_TERMS + 1)
-        self._metrics = np.zeros(K.N_METRICS)
-        self._ctrl = np.zeros(4)
-        self._act = np.zeros(2)
-        self._out = np.zeros((0, ig.N_CHANNELS))
-        self._use_physics(ph)
         self._renderer = Renderer(self, ph) if render_mode is not None else None
-        self._needs_reset = True
+        self._needs_reset: bool | str = True
 
-    def _initial_physics(self) -> Physics:
-        """The physics the env is built with (``DrillString-v0``: the one it keeps)."""
-        return Physics(self.config)
+    # ------------------------------------------------------------------ the one row of the batch
+    @property
+    def source(self) -> PhysicsSource:
+        return self.batch.source
 
-    def _use_physics(self, ph: Physics) -> None:
-        """Simulate ``ph`` from now on (a new system and its buffers; the spaces do not change)."""
-        self.physics = ph
-        self.system = s = ph.new_system()
-        self._es = np.zeros(ph.es_size)
-        self._dbuf = np.zeros((ph.dbuf_rows, K.N_DOWN))
-        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
+    @property
+    def physics(self) -> Physics:
+        """The physics of the current episode."""
+        return self.batch.physics[0]
 
-    def _reset_physics(self, options: dict[str, Any] | None) -> dict[str, Any]:
-        """Draw the episode's scenario from ``np_random``, warm up, write the first observation; the
-        reset ``info``."""
-        return self.physics.reset_system(self.system, self._es, self._obs, self._dbuf, self.np_random, options)
+    @property
+    def system(self) -> DrillSystem:
+        return self.batch.systems[0]
+
+    @property
+    def _es(self) -> np.ndarray:
+        return self.batch.es[0]
+
+    # Gymnasium's np_random is the row's generator
+    _np_random = property(lambda self: self.batch.rngs[0], lambda self, rng: self.batch.rngs.__setitem__(0, rng))
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        info = self._reset_physics(options)
-        s = self.system
-        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)
+        self.np_random  # noqa: B018  (a generator for the row, seeded from the OS if never seeded)
+        info = self.batch.reset_row(0, options)
         self._needs_reset = False
         if self._renderer is not None:
             self._renderer.clear()
-            self._renderer.record(s, self._es)
+            self._renderer.record(self.system, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
-        return self._obs.copy(), info
+        return self.batch.obs[0].copy(), info
 
     def step(self, action: np.ndarray | Sequence[float]) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._needs_reset:
@@ -335,7 +342,8 @@ class DrillStringEnv(gym.Env):
                 raise ResetNeeded("step() was called after the episode terminated (the bit lifted off with "
                                   "terminate_on_bounce=True): call env.reset() to start a new episode")
             raise ResetNeeded("step() was called before reset(): call env.reset(seed=...) to start an episode")
-        a = self._act
+        b = self.batch
+        a = b.act[0]
         try:
             a[0] = real_entry(action[0])
             a[1] = real_entry(action[1])
@@ -343,28 +351,17 @@ class DrillStringEnv(gym.Env):
                 raise IndexError
         except (IndexError, TypeError, ValueError):
             raise ValueError(bad_action_message(action, (2,))) from None
-        s = self.system
-        code = K.env_step(*self._args, s.state, s.surface, s.acc, self._ctrl, self._es, self.physics.ep, a,
-                          self._obs, self._terms, self._metrics, self._dbuf, self._out)
+        code = int(b.advance()[0])
         if code < 0:
             raise ValueError(f"action {np.asarray(action).tolist()} is not finite (NaN or infinite values are not allowed)")
-        if self.physics.noisy:
-            self.physics.add_noise(self._obs, self.np_random, self._es)
-        t = self._terms.tolist()
-        m = self._metrics.tolist()
-        info = dict(zip(TERM_KEYS, t))
-        info.update(zip(K.METRICS, m))
-        info["bounced"] = m[K.M_BOUNCED] > 0.0
-        info["backward_rotation"] = m[K.M_BACKWARD] > 0.0
-        for alias, name in INFO_ALIASES.items():
-            info[alias] = info[name]
+        info = step_info(b.terms[0], b.metrics[0])
         if self._renderer is not None:
-            self._renderer.record(s, self._es)
+            self._renderer.record(self.system, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
         if code == 1:
             self._needs_reset = "terminated"  # the run stopped at the lift-off: stepping on would repeat it
-        return self._obs.copy(), t[K.R_TOTAL], code == 1, False, info
+        return b.obs[0].copy(), float(b.terms[0, K.R_TOTAL]), code == 1, False, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
@@ -378,14 +375,3 @@ class DrillStringEnv(gym.Env):
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
-
-    # ------------------------------------------------------------------ pickling
-    def __getstate__(self):
-        d = self.__dict__.copy()
-        d["_args"] = None
-        return d
-
-    def __setstate__(self, d):
-        self.__dict__.update(d)
-        s = self.system
-        self._args = (s.p, s.law_arr, s.axial_arr, s.torsion_arr)

@@ -31,6 +31,7 @@ __all__ = [
     "TERM_NAMES",
     "TERM_KEYS",
     "METRIC_NAMES",
+    "FLAG_NAMES",
     "SURFACE_NAMES",
     "DOWN_NAMES",
     "CONTEXT_NAMES",
@@ -180,6 +181,7 @@ INFO_ALIASES: dict[str, str] = {"stick_slip_index": "interval_stick_slip_index"}
 TERM_NAMES: tuple[str, ...] = tuple(t.name for t in TERMS)
 TERM_KEYS: tuple[str, ...] = tuple(t.key for t in TERMS)  # their names in ``info``: reward_<name>
 METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
+FLAG_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS if m.kind == "bool")  # booleans in ``info``
 SURFACE_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if not o.downhole and not o.context)
 DOWN_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if o.downhole)
 CONTEXT_NAMES: tuple[str, ...] = tuple(o.name for o in OBSERVATIONS if o.context)

@@ -15,7 +15,8 @@ from pydantic import BaseModel, ConfigDict, Field
 from .. import wells as W
 from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
 from . import spec
-from .config import EnvConfig
+from .batch import Episode
+from .config import MAX_POOL, WELLS_OPTIONS, EnvConfig, WellsOptions, make_env_config, split_wells_kwargs
 from .core import Physics
 from .drill_string import DrillStringEnv
 
@@ -26,10 +27,6 @@ __all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS
 OPERATING_POINT_SEARCHES = 8
 #: warm-up perturbation κ Ω_0/ω_1 [rad] of that fallback (the middle of the generator's κ range)
 FALLBACK_KAPPA = 0.45
-#: the keywords of the wells env that are not :class:`~drill_env.envs.config.EnvConfig` options
-WELLS_OPTIONS = ("well_ranges", "physics_cache", "well_pool", "well_pool_seed", "start_phases")
-#: largest well pool drawn by number (each well takes about 0.3 s to draw)
-MAX_POOL = 4096
 #: the sources (besides the kernels) a drawn well depends on: the key of the pool cache
 POOL_SOURCES = ("wells.py", "config.py", "fem.py", "system.py", "constants.py", "bit_rock.py", "integrator.py")
 
@@ -151,13 +148,6 @@ class _PoolFile(BaseModel):
     wells: list[_PoolWell] = Field(min_length=1, max_length=MAX_POOL)
 
 
-def _check_int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo or (hi is not None and value > hi):
-        rng = f"{lo} <= {name} <= {hi}" if hi is not None else f"an integer >= {lo}"
-        raise ConfigError(f"{name} = {value!r} must be an integer (valid: {rng})")
-    return int(value)
-
-
 def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[W.Well], what: str) -> None:
     """Every well of a pool fits the env's options: its step divides ``control_dt`` (or the ``dt``
     option is stable on it) and its nominal rig speed lies inside ``rpm_limits``."""
@@ -179,39 +169,30 @@ def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[W.Well], what: str) -> No
                               f"rpm_limits = {ecfg.rpm_limits!r} (valid: rpm_limits that hold every well's rpm)")
 
 
-def check_wells_options(ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
-                        well_pool: Any = None, well_pool_seed: int = 0, start_phases: int = 8) -> dict[str, Any]:
-    """The options of :class:`WellSource` (:data:`WELLS_OPTIONS`) checked against each other and
-    against the env's options, before anything is drawn (a pool by number is not drawn here; a pool
-    file is read): :class:`ConfigError` naming the option, its value and the valid values. Checks that
-    the generator's wells fit the env: their step ``dt: auto`` (``0.01 s / k``) divides ``control_dt``
-    (or ``dt`` is given), their rig speeds (``well_ranges`` ``rpm``) lie inside ``rpm_limits``."""
-    physics_cache = _check_int("physics_cache", physics_cache, 1)
-    if well_ranges is not None and not isinstance(well_ranges, Mapping):
-        raise ConfigError(f"well_ranges must be a dict of generator ranges, got {type(well_ranges).__name__}")
-    given = {k: tuple(v) if isinstance(v, list) else v for k, v in dict(well_ranges or {}).items()}
-    ranges = W.check_ranges(given)
-    out: dict[str, Any] = {"well_ranges": given, "ranges": ranges, "physics_cache": physics_cache,
-                           "well_pool_seed": _check_int("well_pool_seed", well_pool_seed, 0),
-                           "start_phases": _check_int("start_phases", start_phases, 1, 64), "pool": None, "pool_size": None}
+def check_wells_options(ecfg: EnvConfig, opts: WellsOptions) -> dict[str, Any]:
+    """The wells options (:class:`~drill_env.envs.config.WellsOptions`, checked on their own) checked
+    against the generator's ranges and the env's options, before anything is drawn (a pool by number is
+    not drawn here; a pool file is read): :class:`ConfigError` naming the option, its value and the
+    valid values. Checks that the generator's wells fit the env: their step ``dt: auto``
+    (``0.01 s / k``) divides ``control_dt`` (or ``dt`` is given), their rig speeds (``well_ranges``
+    ``rpm``) lie inside ``rpm_limits``. Returns the generator's ranges (``ranges``), the pinned
+    configuration (``pinned``), the pool's wells (``pool``, a file or a list) or its size (``pool_size``)."""
+    ranges = W.check_ranges(dict(opts.well_ranges or {}))
+    out: dict[str, Any] = {"ranges": ranges, "pool": None, "pool_size": None}
     c = ecfg.config
     out["pinned"] = None if c is None else as_well_config(c, "config")
+    well_pool = opts.well_pool
     if well_pool is not None:
         if out["pinned"] is not None:
             raise ConfigError("config= and well_pool cannot both be given: config pins one well, well_pool draws several")
-        number = isinstance(well_pool, (int, np.integer)) and not isinstance(well_pool, bool)
-        if number and 1 <= well_pool <= MAX_POOL:
-            out["pool_size"] = int(well_pool)
+        if isinstance(well_pool, int):
+            out["pool_size"] = well_pool
         elif isinstance(well_pool, (str, Path)):
             out["pool"] = load_pool(well_pool)
             _check_pool_wells(ecfg, out["pool"], f"well_pool = {str(well_pool)!r}")
-        elif not number and isinstance(well_pool, Sequence) and well_pool and all(isinstance(w, W.Well) for w in well_pool):
+        else:
             out["pool"] = list(well_pool)
             _check_pool_wells(ecfg, out["pool"], "well_pool")
-        else:
-            raise ConfigError(f"well_pool = {well_pool!r} must be a number of wells (1 <= well_pool <= {MAX_POOL}), "
-                              f"a pool file (drill_env.envs.wells_env.save_pool; python -m drill_env.make_pool), "
-                              f"a non-empty list of drill_env.wells.Well, or None")
     searched = out["pool"] is None  # the generator draws the wells (or, with config=, their operating points)
     if searched:
         lo, hi = ranges["rpm"]
@@ -235,13 +216,11 @@ def check_wells_options(ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None =
 def check_wells_env_kwargs(kwargs: Mapping[str, Any]) -> None:
     """The keywords of ``gym.make("DrillStringWells-v0", **kwargs)`` checked without building the env or
     drawing a pool (:func:`check_wells_options` over the env's options): :class:`ConfigError`, else."""
-    from .config import make_env_config
-
     kw = dict(kwargs)
     for k in ("max_episode_steps", "render_mode"):
         kw.pop(k, None)
-    source = {k: kw.pop(k) for k in WELLS_OPTIONS if k in kw}
-    check_wells_options(make_env_config(**{"model": "fe", **kw}), **source)
+    opts, kw = split_wells_kwargs(kw)
+    check_wells_options(make_env_config(**{"model": "fe", **kw}), opts)
 
 
 class WellSource:
@@ -252,26 +231,25 @@ class WellSource:
     (:class:`drill_env.vector_env.DrillStringWellsVectorEnv`); every random number comes from the
     generator passed to :meth:`choose`, the sub-env's ``np_random``."""
 
-    def __init__(self, ecfg: EnvConfig, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
-                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8,
-                 keep_at_least: int = 0) -> None:
+    def __init__(self, ecfg: EnvConfig, options: WellsOptions | None = None, keep_at_least: int = 0) -> None:
         """``keep_at_least``: the physics cache holds at least this many wells (a batch: every sub-env's
         current well and its warm-ups), as well as ``physics_cache`` and the whole pool. Every option is
         checked (:func:`check_wells_options`) before a pool is drawn."""
-        v = check_wells_options(ecfg, well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
-                                well_pool_seed=well_pool_seed, start_phases=start_phases)
+        opts = WellsOptions() if options is None else options
+        v = check_wells_options(ecfg, opts)
         self.ecfg = ecfg
-        self.well_ranges = v["well_ranges"]
+        self.options = opts
+        self.well_ranges = dict(opts.well_ranges or {})
         self.ranges = v["ranges"]
-        self.well_pool_seed = v["well_pool_seed"]
-        self.start_phases = v["start_phases"]
+        self.well_pool_seed = opts.well_pool_seed
+        self.start_phases = opts.start_phases
         self.pinned: DrillConfig | None = v["pinned"]
         self.pool: list[W.Well] | None = v["pool"]
         if v["pool_size"] is not None:
             n = v["pool_size"]
             self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
             _check_pool_wells(ecfg, self.pool, f"well_pool = {n}")
-        size = max(v["physics_cache"], keep_at_least, len(self.pool) if self.pool else 0)
+        size = max(opts.physics_cache, keep_at_least, len(self.pool) if self.pool else 0)
         self.physics_cache = size
         self._cache: OrderedDict[str, Physics] = OrderedDict()
 
@@ -308,10 +286,11 @@ class WellSource:
         pert = W.warmup_perturbation(FALLBACK_KAPPA, rpm, f1)
         return W.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
 
-    def choose(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Physics, dict[str, Any], int, dict[str, Any]]:
+    def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
         """The well of an episode from ``rng`` and the reset ``options`` (``well`` pins one): its
         physics, the scenario options of :meth:`Physics.reset_system`, the number of start phases
-        and ``info["well"]`` without the physics' description."""
+        and ``info["well"]`` beyond the physics' description. The warm-up drills on through lift-offs
+        (a well's scenario is not redrawn)."""
         if options is not None and not isinstance(options, Mapping):
             raise TypeError(f"reset options must be a mapping, got {type(options).__name__}")
         opts = dict(options or {})
@@ -340,15 +319,7 @@ class WellSource:
                 "perturbation": float(well.perturbation), "source": source}
         if source == "pool":
             desc["pool_index"] = k
-        return ph, scenario, phases, desc
-
-    def reset(self, ph: Physics, system: Any, es: np.ndarray, obs: np.ndarray, dbuf: np.ndarray, rng: np.random.Generator,
-              scenario: Mapping[str, Any], phases: int, desc: Mapping[str, Any]) -> dict[str, Any]:
-        """:meth:`Physics.reset_system` of the chosen well (drilling on through lift-offs in the
-        warm-up: a well's scenario is not redrawn) and its reset ``info``."""
-        info = ph.reset_system(system, es, obs, dbuf, rng, scenario, lift_ok=True, phases=phases)
-        info["well"] = {**ph.description(), **desc}
-        return info
+        return Episode(ph, scenario, lift_ok=True, phases=phases, well=desc)
 
 
 class DrillStringWellsEnv(DrillStringEnv):
@@ -451,12 +422,11 @@ class DrillStringWellsEnv(DrillStringEnv):
 
     __doc__ = spec.fill_docstring(__doc__)
 
-    def __init__(self, render_mode: str | None = None, well_ranges: Mapping[str, Any] | None = None, physics_cache: int = 4,
-                 well_pool: int | Sequence[W.Well] | None = None, well_pool_seed: int = 0, start_phases: int = 8,
-                 **kwargs: Any) -> None:
-        self._source_args = dict(well_ranges=well_ranges, physics_cache=physics_cache, well_pool=well_pool,
-                                 well_pool_seed=well_pool_seed, start_phases=start_phases)
-        super().__init__(render_mode=render_mode, **kwargs)
+    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
+        """``kwargs``: the options of :class:`~drill_env.envs.config.EnvConfig` and of
+        :class:`~drill_env.envs.config.WellsOptions`."""
+        opts, kw = split_wells_kwargs(kwargs)
+        super().__init__(render_mode=render_mode, source=WellSource(make_env_config(**kw), opts))
 
     # ------------------------------------------------------------------ physics per well
     @property
@@ -473,21 +443,11 @@ class DrillStringWellsEnv(DrillStringEnv):
         """The pool of wells (``well_pool``), None without one."""
         return self.source.pool
 
-    def _initial_physics(self) -> Physics:
-        self.source = WellSource(self.config, **self._source_args)
-        del self._source_args
-        self.well_description: dict[str, Any] | None = None
-        return self.source.initial_physics()
+    @property
+    def well_description(self) -> dict[str, Any] | None:
+        """``info["well"]`` of the current episode (None before the first reset)."""
+        return self.batch.wells[0]
 
     def physics_for(self, cfg: DrillConfig | None) -> Physics:
         """:meth:`WellSource.physics_for` of this env."""
         return self.source.physics_for(cfg)
-
-    # ------------------------------------------------------------------ reset
-    def _reset_physics(self, options: dict[str, Any] | None) -> dict[str, Any]:
-        ph, scenario, phases, desc = self.source.choose(options, self.np_random)
-        if ph is not self.physics:
-            self._use_physics(ph)
-        info = self.source.reset(ph, self.system, self._es, self._obs, self._dbuf, self.np_random, scenario, phases, desc)
-        self.well_description = info["well"]
-        return info

@@ -1,0 +1,278 @@
+"""The one env core: ``N`` drillstring rows stepped by one numba call.
+
+:class:`EnvBatch` owns the padded storage of the rows (strings of different sizes in one array),
+each row's physics and system, the step ``info``, the observation noise, the latency and telemetry
+buffers (in the env state and ``dbuf`` rows) and the same-step autoreset. The single env
+(:class:`~drill_env.envs.drill_string.DrillStringEnv`) is its one-row view, the batched env
+(:class:`~drill_env.vector_env.DrillStringVectorEnv`) its ``N``-row view. Where a row's episodes
+get their physics is a :class:`PhysicsSource`: :class:`FixedPhysics` (one configuration,
+``DrillString-v0`` and ``DrillStringLumped-v0``) or :class:`drill_env.envs.wells_env.WellSource`
+(a well per episode, ``DrillStringWells-v0``).
+
+A row runs exactly the floating-point operations of every other row of its physics, so ``N`` rows
+reproduce ``N`` single envs bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, NamedTuple, Protocol
+
+import numpy as np
+from gymnasium.error import ResetNeeded
+from gymnasium.vector import VectorEnv
+
+from .. import integrator as ig
+from . import kernel as K
+from .config import EnvConfig
+from .core import Physics
+from .spec import FLAG_NAMES, INFO_ALIASES, METRIC_NAMES, TERM_KEYS
+
+__all__ = ["EnvBatch", "Episode", "FixedPhysics", "PhysicsSource", "step_info"]
+
+
+class Episode(NamedTuple):
+    """What a physics source chose for one episode of one row."""
+
+    physics: Physics
+    options: Mapping[str, Any] | None  # the scenario options of Physics.reset_system
+    lift_ok: bool = False  # the warm-up drills on through a lift-off (a well whose operating point bounces)
+    phases: int = 1  # start phases of a pooled well (Physics.reset_system)
+    well: Mapping[str, Any] | None = None  # info["well"] beyond the physics' description (None: the description only)
+
+
+class PhysicsSource(Protocol):
+    """Where the episodes of an env get their physics."""
+
+    ecfg: EnvConfig
+
+    def initial_physics(self) -> Physics:
+        """The physics before the first reset (it answers the questions asked before one)."""
+
+    def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
+        """The physics and scenario of the next episode, drawn from ``rng`` (pinned by the reset ``options``)."""
+
+
+class FixedPhysics:
+    """One configuration for every episode (``DrillString-v0``, ``DrillStringLumped-v0``)."""
+
+    def __init__(self, ecfg: EnvConfig) -> None:
+        self.ecfg = ecfg
+        self.physics = Physics(ecfg)
+
+    def initial_physics(self) -> Physics:
+        return self.physics
+
+    def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
+        return Episode(self.physics, options)
+
+
+def step_info(terms: np.ndarray, metrics: np.ndarray) -> dict[str, Any]:
+    """The step ``info`` from the kernel's reward terms and metrics: of one row (1-D arrays: Python
+    numbers) or of a batch (columns ``terms.T``, ``metrics.T``: an array per key). Keys: the
+    reward terms, the metrics (flags as booleans), the aliases (:data:`~drill_env.envs.spec.INFO_ALIASES`)."""
+    if terms.ndim == 1:
+        t, m = terms.tolist(), metrics.tolist()
+    else:
+        t, m = list(np.ascontiguousarray(terms)), list(np.ascontiguousarray(metrics))
+    info = dict(zip(TERM_KEYS, t))
+    info.update(zip(METRIC_NAMES, m))
+    for name in FLAG_NAMES:
+        info[name] = info[name] > 0.0
+    for alias, name in INFO_ALIASES.items():
+        v = info[name]
+        info[alias] = v.copy() if isinstance(v, np.ndarray) else v
+    return info
+
+
+class EnvBatch:
+    """``num_envs`` rows of one env configuration (``source.ecfg``), each with its physics from
+    ``source`` and its own random generator (:attr:`rngs`)."""
+
+    _add_info = VectorEnv._add_info  # the Gymnasium vector infos of the autoreset (it reads num_envs only)
+
+    def __init__(self, source: PhysicsSource, num_envs: int, max_episode_steps: int | None = None, num_threads: int = 1) -> None:
+        self.source = source
+        self.ecfg = source.ecfg
+        self.num_envs = n = num_envs
+        self.max_episode_steps = max_episode_steps
+        self.num_threads = num_threads
+        ph = source.initial_physics()
+        self.physics: list[Physics] = [ph] * n  # each row's physics
+        self.n_obs = ph.n_obs
+        t = ph.template
+        # per row, the same size whatever the string
+        self.acc = np.zeros((n, ig.N_ACC))
+        self.p = np.zeros((n, ig.P_SIZE))
+        self.law = np.zeros((n, t.law_arr.size))
+        self.ep = np.zeros((n, K.E_SIZE))
+        self.es = np.zeros((n, ph.es_size))
+        self.obs = np.zeros((n, ph.n_obs), np.float32)
+        self.dbuf = np.zeros((n, ph.dbuf_rows, K.N_DOWN))
+        self.terms = np.zeros((n, K.N_TERMS + 1))
+        self.metrics = np.zeros((n, K.N_METRICS))
+        self.ctrl = np.zeros((n, 4))
+        self.act = np.zeros((n, 2))
+        self.codes = np.zeros(n, np.int64)
+        self.out = np.zeros((0, ig.N_CHANNELS))
+        self.elapsed = np.zeros(n, np.int64)
+        self.rngs: list[np.random.Generator | None] = [None] * n
+        self.wells: list[dict[str, Any] | None] = [None] * n  # info["well"] of each row's episode
+        # padded per string size: (axial nodes, torsion nodes, state length, surface length) of each row
+        self.dims = np.zeros((n, 4), np.int64)
+        self.axial = np.zeros((n, 0))
+        self.torsion = np.zeros((n, 0))
+        self.state = np.zeros((n, 0))
+        self.surf = np.zeros((n, 0))
+        self.systems: list[Any] = [None] * n
+        for i in range(n):
+            self._install(i, ph)
+        self.failed: list[int] | None = None  # the rows whose action failed in a step that stepped others
+
+    # ------------------------------------------------------------------ storage
+    def _grow(self, ph: Physics) -> None:
+        """Widen the padded rows to hold the string of ``ph`` (copying the rows, re-pointing the systems)."""
+        t = ph.template
+        want = (ig.M_ROWS * t.na, ig.M_ROWS * t.nt, t.state.size, t.surface.size)
+        names = ("axial", "torsion", "state", "surf")
+        if all(getattr(self, nm).shape[1] >= w for nm, w in zip(names, want)):
+            return
+        for nm, w in zip(names, want):
+            old = getattr(self, nm)
+            if old.shape[1] < w:
+                new = np.zeros((self.num_envs, w))
+                new[:, : old.shape[1]] = old
+                setattr(self, nm, new)
+        for i, s in enumerate(self.systems):
+            if s is not None:
+                s.state = self.state[i, : self.dims[i, 2]]
+                s.surface = self.surf[i, : self.dims[i, 3]]
+
+    def _install(self, i: int, ph: Physics) -> None:
+        """Put row ``i`` on the string of ``ph``: its chains and parameters into row ``i``, a new system on views of it."""
+        self._grow(ph)
+        t = ph.template
+        na, nt, ss, sf = t.na, t.nt, t.state.size, t.surface.size
+        self.axial[i, : ig.M_ROWS * na] = t.axial_arr.ravel()
+        self.torsion[i, : ig.M_ROWS * nt] = t.torsion_arr.ravel()
+        self.dims[i] = (na, nt, ss, sf)
+        self.ep[i] = ph.ep
+        self.state[i] = 0.0
+        self.surf[i] = 0.0
+        self.systems[i] = ph.new_system(self.state[i, :ss], self.surf[i, :sf], self.acc[i], self.p[i], self.law[i])
+        self.physics[i] = ph
+
+    # ------------------------------------------------------------------ reset
+    def reset_row(self, i: int, options: Mapping[str, Any] | None) -> dict[str, Any]:
+        """Row ``i``'s next episode from the source (drawn from ``rngs[i]``): warm-up, first
+        observation in ``obs[i]``; the reset ``info``."""
+        rng = self.rngs[i]
+        ep = self.source.episode(options, rng)
+        ph = ep.physics
+        if ph is not self.physics[i]:
+            self._install(i, ph)
+        info = ph.reset_system(self.systems[i], self.es[i], self.obs[i], self.dbuf[i], rng, ep.options, lift_ok=ep.lift_ok,
+                               phases=ep.phases)
+        if ep.well is not None:
+            info["well"] = {**ph.description(), **ep.well}
+        self.wells[i] = info["well"]
+        self.elapsed[i] = 0
+        return info
+
+    def reset_all(self, options: list[Mapping[str, Any] | None]) -> dict[str, Any]:
+        """Every row's next episode (``options``: one per row); the vector ``info``."""
+        infos: dict[str, Any] = {}
+        for i in range(self.num_envs):
+            infos = self._add_info(infos, self.reset_row(i, options[i] or None), i)
+        self.failed = None
+        return infos
+
+    # ------------------------------------------------------------------ step
+    def advance(self) -> np.ndarray:
+        """One control interval of every row with the actions in :attr:`act`; the kernel's codes (0
+        running, 1 stopped at a lift-off, -1 a non-finite action: that row was not stepped). The
+        observation noise follows. When some rows fail and others step, the batch is inconsistent:
+        :attr:`failed` names the failed rows and every later call raises ``ResetNeeded`` until a reset."""
+        if self.failed is not None:
+            raise ResetNeeded(f"step() was called after a step in which the actions of sub-environments {self.failed} were "
+                              f"not finite while the others stepped: the batch is inconsistent, call reset() first")
+        if self.num_threads == 1:
+            kernel = K.env_step_batch
+        else:
+            import numba
+
+            numba.set_num_threads(self.num_threads)
+            kernel = K.env_step_batch_parallel
+        kernel(self.p, self.law, self.axial, self.torsion, self.dims, self.state, self.surf, self.acc, self.ctrl, self.es,
+               self.ep, self.act, self.obs, self.terms, self.metrics, self.dbuf, self.out, self.codes)
+        codes = self.codes
+        if (codes < 0).any():
+            if (codes >= 0).any():
+                self.failed = np.flatnonzero(codes < 0).tolist()
+            return codes
+        if self.physics[0].noisy:  # the same for every row's physics (one EnvConfig)
+            for i, ph in enumerate(self.physics):
+                ph.add_noise(self.obs[i], self.rngs[i], self.es[i])
+        return codes
+
+    def step(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """:meth:`advance`, then the batch's rewards, terminations, truncations (``max_episode_steps``)
+        and ``info`` (an array per key); a row whose episode ends is reset in the same step (Gymnasium's
+        ``AutoresetMode.SAME_STEP``: ``final_obs``, ``final_info``, the reset's info in ``reset``).
+        Raises ``ValueError`` naming the rows whose actions are not finite."""
+        codes = self.advance()
+        if (codes < 0).any():
+            bad = np.flatnonzero(codes < 0).tolist()
+            state = ("the batch is now inconsistent: every step is refused until reset()" if self.failed is not None
+                     else "no sub-environment was stepped")
+            raise ValueError(f"actions of sub-environments {bad} are not finite (NaN or infinite values are not allowed); {state}")
+        rewards = self.terms[:, K.R_TOTAL].copy()
+        terminated = codes == 1
+        self.elapsed += 1
+        if self.max_episode_steps is not None:
+            truncated = self.elapsed >= self.max_episode_steps  # as Gymnasium's TimeLimit: both may be set
+        else:
+            truncated = np.zeros(self.num_envs, bool)
+        infos = step_info(self.terms.T, self.metrics.T)
+        obs = self.obs.copy()
+        done = terminated | truncated
+        if done.any():
+            self._autoreset(np.flatnonzero(done), obs, infos)
+        return obs, rewards, terminated, truncated, infos
+
+    def _autoreset(self, idx: np.ndarray, obs: np.ndarray, infos: dict[str, Any]) -> None:
+        """Reset the rows ``idx`` whose episode ended: ``obs`` gets their first observations, ``infos``
+        the last ones (``final_obs``), their last step infos (``final_info``) and the reset infos (``reset``)."""
+        n = self.num_envs
+        final_obs = np.empty(n, dtype=object)
+        final_obs[:] = None
+        mask = np.zeros(n, bool)
+        finfo: dict[str, Any] = {}
+        step_info_single = [{k: (v[i].item() if isinstance(v, np.ndarray) else v) for k, v in infos.items()} for i in idx]
+        for i, si in zip(idx.tolist(), step_info_single):
+            final_obs[i] = obs[i].copy()
+            mask[i] = True
+            finfo = self._add_info(finfo, si, i)
+            rinfo = self.reset_row(i, None)
+            obs[i] = self.obs[i]
+            self._add_info(infos, {"reset": rinfo}, i)
+        infos["final_obs"] = final_obs
+        infos["_final_obs"] = mask
+        infos["final_info"] = finfo
+        infos["_final_info"] = mask.copy()
+
+    # ------------------------------------------------------------------ pickling
+    def __getstate__(self):
+        d = self.__dict__.copy()
+        d.pop("systems")  # views into the storage: rebuilt on it
+        return d
+
+    def __setstate__(self, d):
+        self.__dict__.update(d)
+        self.systems = []
+        for i, ph in enumerate(self.physics):
+            _, _, ss, sf = self.dims[i]
+            s = ph.new_system(self.state[i, :ss], self.surf[i, :sf], self.acc[i], self.p[i].copy(), self.law[i])
+            s.p = self.p[i]
+            s.law_arr = self.law[i]
+            self.systems.append(s)
