@@ -38,7 +38,7 @@ import numpy as np
 
 from drill_env.envs import core as _core
 from drill_env.envs.config import EnvConfig, make_env_config
-from drill_env.envs.spec import observation_scales
+from drill_env.envs.spec import ACTIONS, action_for, observation_scales
 from drill_env.fem import natural_frequencies
 from drill_env.units import RPM
 
@@ -225,10 +225,11 @@ class Controller:
         # the physical value of entry ``name`` is ``o[i] * s`` with ``i, s = t.entry(name)``
         self._i_td, self._s_td = t.entry("top_drive_speed")
         self._i_t, self._s_t = t.entry("surface_torque")
-        self._i_w, self._s_w = t.entry("hook_load_wob")
-        self._i_sp, self._s_sp = t.entry("rig_speed_setpoint")
-        self._i_nom, self._s_nom = t.entry("nominal_speed")
-        self._i_wnom, self._s_wnom = t.entry("nominal_wob")
+        speed, wob = ACTIONS  # the observations the action mapping reads (drill_env.envs.spec)
+        self._i_w, self._s_w = t.entry(wob.current)
+        self._i_sp, self._s_sp = t.entry(speed.current)
+        self._i_nom, self._s_nom = t.entry(speed.nominal)
+        self._i_wnom, self._s_wnom = t.entry(wob.nominal)
         self._incr = t.action_mode == "increment"
         self._inv_band_om = 1.0 / t.rpm_band
         self._inv_band_w = 1.0 / t.wob_band
@@ -302,20 +303,14 @@ class Controller:
         return 0.0, 0.0
 
     def speed_action(self, o: list, omega_sp: float) -> float:
-        """Action 0 that asks for the rig-speed set-point ``omega_sp`` [rad/s]."""
-        if self._incr:
-            a = (omega_sp - o[self._i_sp] * self._s_sp) * self._inv_step_om
-        else:
-            a = (omega_sp - o[self._i_nom] * self._s_nom) * self._inv_band_om
-        return -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
+        """Action 0 that asks for the rig-speed set-point ``omega_sp`` [rad/s] (:func:`drill_env.envs.spec.action_for`)."""
+        return action_for(omega_sp, o[self._i_nom] * self._s_nom, o[self._i_sp] * self._s_sp, self._inv_band_om,
+                          self._inv_step_om, self._incr)
 
     def wob_action(self, o: list, wob: float) -> float:
-        """Action 1 that asks for the surface weight-on-bit ``wob`` [N]."""
-        if self._incr:
-            a = (wob - o[self._i_w] * self._s_w) * self._inv_step_w
-        else:
-            a = (wob - o[self._i_wnom] * self._s_wnom) * self._inv_band_w
-        return -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
+        """Action 1 that asks for the surface weight-on-bit ``wob`` [N] (:func:`drill_env.envs.spec.action_for`)."""
+        return action_for(wob, o[self._i_wnom] * self._s_wnom, o[self._i_w] * self._s_w, self._inv_band_w, self._inv_step_w,
+                          self._incr)
 
     def describe(self) -> dict[str, Any]:
         """Name, observation set, law's source and tuned gains."""

@@ -12,8 +12,9 @@ and the controller choosing the actions. The metrics are computed from the per-i
 Names: ``top_drive`` (constant set-points on the stiff top drive: the baseline of these maps; the
 sweep's built-in ``none`` is the paper's imposed rig speed), every controller of
 :data:`agents.CONTROLLERS` (``z_torque``, ``soft_torque``, ... acting through the set-points on the
-stiff drive), and ``z_torque_drive``, ``soft_speed_drive``, ``soft_torque_drive`` (the env's top
-drive running that loop itself at every 2 ms step, constant set-points).
+stiff drive), and ``<drive>_drive`` for every drive mode of :data:`drill_env.envs.drives.DRIVES` but
+``stiff`` (``z_torque_drive``, ``soft_speed_drive``, ``soft_torque_drive``: the env's top drive
+running that loop itself at every 2 ms step, constant set-points).
 """
 
 from __future__ import annotations
@@ -115,9 +116,11 @@ def _runner(name: str):
 
 
 def _names() -> list[str]:
+    from drill_env.envs.drives import DRIVES
+
     from .controllers import CONTROLLERS
 
-    return ["top_drive"] + [n for n in CONTROLLERS if n != "constant"] + ["z_torque_drive", "soft_speed_drive", "soft_torque_drive"]
+    return ["top_drive"] + [n for n in CONTROLLERS if n != "constant"] + [f"{d}_drive" for d in DRIVES if d != "stiff"]
 
 
 for _n in _names():

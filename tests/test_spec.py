@@ -53,7 +53,8 @@ def test_observation_layout_is_unchanged_and_derived_from_the_spec():
         assert env.observation_space.shape == (n,) and u.obs_names == spec.observation_names(downhole)
         assert np.array_equal(u.physics.measured, spec.measured_indices(downhole))
         ep = u.physics.ep
-        assert [ep[K.E_S_OM], ep[K.E_S_T], ep[K.E_S_W], ep[K.E_S_V], ep[K.E_S_D], ep[K.E_HIGH]] == [10.0, 1000.0, 10e3, 0.01, 1e-3, spec.OBS_HIGH]
+        assert ([ep[K.E_S_SPEED], ep[K.E_S_TORQUE], ep[K.E_S_FORCE], ep[K.E_S_VELOCITY], ep[K.E_S_DEPTH_OF_CUT], ep[K.E_HIGH]]
+                == [10.0, 1000.0, 10e3, 0.01, 1e-3, spec.OBS_HIGH])
 
 
 def test_controllers_decode_observations_through_the_spec():
@@ -65,12 +66,53 @@ def test_controllers_decode_observations_through_the_spec():
     assert (ctrl._ib, ctrl._s_ib) == (11, 10.0) and (ctrl._i_wnom, ctrl._s_wnom) == (8, 10e3)
 
 
+def _load_kernel_copy():
+    """Execute drill_env/envs/kernel.py afresh (as another module: its import-time checks run again)."""
+    import importlib.util
+
+    where = importlib.util.spec_from_file_location("drill_env.envs._kernel_copy", K.__file__)
+    module = importlib.util.module_from_spec(where)
+    where.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("table", ["OBSERVATIONS", "TERMS", "METRICS", "ENV_PARAMS", "ENV_STATE"])
+def test_kernel_refuses_a_spec_entry_it_does_not_write(monkeypatch, table):
+    # the kernel's indices derive from the spec's tables; an entry without its index (and its value) stops the import
+    assert _load_kernel_copy().E_SIZE == K.E_SIZE  # the copy loads as it is
+    if table == "OBSERVATIONS":
+        monkeypatch.setattr(spec, table, spec.OBSERVATIONS + (spec.Observation("new_entry", "d", "–", "none", True, True),))
+    elif table == "TERMS":
+        monkeypatch.setattr(spec, "TERM_NAMES", spec.TERM_NAMES + ("new_entry",))
+    elif table == "METRICS":
+        monkeypatch.setattr(spec, "METRIC_NAMES", spec.METRIC_NAMES + ("new_entry",))
+    else:
+        layout = getattr(spec, table)
+        monkeypatch.setattr(spec, table, spec.Layout(layout.what, layout.slots + (("new_entry", "d"),)))
+    with pytest.raises(ImportError, match="new_entry"):
+        _load_kernel_copy()
+
+
+def test_packed_layouts_come_from_the_spec():
+    # every kernel index is the spec's, and the packed env parameters are written by name
+    for name in spec.ENV_PARAMS.names:
+        assert getattr(K, f"E_{name.upper()}") == spec.ENV_PARAMS[name]
+    for name in spec.ENV_STATE.names:
+        assert getattr(K, f"X_{name.upper()}") == spec.ENV_STATE[name]
+    for i, o in enumerate(spec.OBSERVATIONS):
+        if not o.context:
+            assert (getattr(K, f"D_{o.name.upper()}") + K.N_SURFACE if o.downhole else getattr(K, f"O_{o.name.upper()}")) == i
+    assert [getattr(K, f"T_{n.upper()}") for n in spec.TERM_NAMES] == list(range(len(spec.TERMS)))
+    assert [getattr(K, f"M_{n.upper()}") for n in spec.METRIC_NAMES] == list(range(len(spec.METRICS)))
+    with pytest.raises(KeyError, match="missing"):
+        spec.ENV_PARAMS.pack({"nsteps": 1.0})
+
+
 def test_reward_terms_and_metrics_come_from_the_spec():
-    # the order the kernel writes (kept by hand beside its code) is the spec's
-    assert K._WRITTEN_TERMS == spec.TERM_NAMES and K._WRITTEN_METRICS == spec.METRIC_NAMES
     env = gym.make("DrillStringLumped-v0", w_rop=1.5, w_action=0.3, bounce_penalty=7.0)
     ep = env.unwrapped.physics.ep
-    for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):
+    for term in spec.TERMS:
+        slot = spec.ENV_PARAMS[f"w_{term.name}"]
         assert term.weight in EnvConfig.model_fields and ep[slot] == getattr(env.unwrapped.config, term.weight)
     env.reset(seed=0)
     _, r, _, _, info = env.step([0.1, 0.1])
@@ -154,3 +196,21 @@ def test_rpm_conversions_live_in_units():
             continue
         found += [f"{p.name}: {line.strip()}" for line in p.read_text().splitlines() if pat.search(line)]
     assert not found, found
+
+
+def test_action_mapping_and_its_inverse_are_one_definition():
+    for inc in (False, True):
+        for a in (-1.0, -0.3, 0.0, 0.7, 1.0):
+            sp = spec.action_target(a, 6.0, 5.5, 2.0, 0.1, inc)
+            assert spec.action_for(sp, 6.0, 5.5, 1 / 2.0, 1 / 0.1, inc) == pytest.approx(a, abs=1e-12)
+    assert spec.action_for(1e9, 6.0, 5.5, 0.5, 10.0, False) == 1.0  # clipped
+    # the env moves its set-points by the mapping, and a controller asks for them by the inverse
+    env = gym.make("DrillStringLumped-v0", warmup=False)
+    env.reset(seed=0)
+    ctrl = make_controller("constant", env)
+    o, *_ = env.step([0.5, -0.25])
+    t = Tuning.from_env(env)
+    i_sp, s_sp = t.entry(spec.ACTIONS[0].current)
+    i_nom, s_nom = t.entry(spec.ACTIONS[0].nominal)
+    assert o[i_sp] * s_sp == pytest.approx(o[i_nom] * s_nom + 0.5 * t.rpm_band, rel=1e-6)
+    assert ctrl.speed_action(o.tolist(), o[i_sp] * s_sp) == pytest.approx(0.5, abs=1e-6)

@@ -18,6 +18,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 from ..config import ConfigError, DrillConfig, _format_error, _is_numeric, reject_bool
+from .drives import DRIVE_OPTIONS, DRIVES
 
 __all__ = ["EnvConfig", "WellsOptions", "default_env_config", "make_env_config", "make_wells_options", "split_wells_kwargs",
            "SCENARIO_LIMITS", "REALISM_KNOBS", "WELLS_OPTIONS", "MAX_POOL", "check_scenario_value", "whole_intervals"]
@@ -96,7 +97,7 @@ class EnvConfig(BaseModel):
     config: DrillConfig | str | None = Field(None, description="base physics configuration (DrillConfig or YAML path; default: paper case)")
     dt: float | None = Field(None, gt=0, description="integration step [s] (default: config, 2 ms)")
     rig: Literal["top_drive", "imposed"] = Field("top_drive", description="top drive with inertia and PI loop, or the paper's imposed rig speed")
-    drive: Literal["stiff", "soft_torque", "soft_speed", "z_torque"] = Field("stiff", description="speed loop run by the top drive at every inner step")
+    drive: Literal[tuple(DRIVES)] = Field("stiff", description="speed loop run by the top drive at every inner step (drill_env.envs.drives.DRIVES)")  # type: ignore[valid-type]
     top_drive_inertia: float = Field(2900.0, gt=0, le=1e5, description="J_td [kg m^2] (Simulator4nDOF)")
     stiff_kp: float | None = Field(None, gt=0, description="stiff PI proportional gain [N m s/rad] (None: 50 ζ_p)")
     stiff_ki: float | None = Field(None, ge=0, description="stiff PI integral gain [N m/rad] (None: 5 J_td)")
@@ -233,11 +234,6 @@ class EnvConfig(BaseModel):
         if getattr(self, name) != 0.0:
             raise ValueError(f"{name}_range = {r!r} and {name} = {getattr(self, name)!r} cannot both be given: the range "
                              f"draws {name} anew at every reset, {name} fixes it (keep {name} = 0 with a range)")
-
-
-#: the options (None by default) that tune one drive mode only
-DRIVE_OPTIONS = {"soft_speed_kp": "soft_speed", "soft_speed_frequency_hz": "soft_speed", "soft_torque_gain": "soft_torque",
-                 "z_torque_gain": "z_torque"}
 
 
 def _short(config: Any) -> str:

@@ -14,12 +14,12 @@ from gymnasium import spaces
 
 from .. import integrator as ig
 from ..config import ConfigError, DrillConfig, default_config, load_config, read_yaml
-from ..fem import natural_frequencies
 from ..system import DrillSystem
 from ..units import RPM
 from ..wells import describe_config, well_context
 from . import kernel as K
 from . import spec
+from .drives import DRIVES, DriveInputs, soft_speed_frequency
 from .config import REALISM_KNOBS, SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
 from .spec import OBS_ADDED, OBS_HIGH, observation_names
 
@@ -35,6 +35,95 @@ RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",) + REALISM_KEYS
 WARM_CACHE_SIZE = 80
 
 
+def physics_config(ecfg: EnvConfig) -> DrillConfig:
+    """The configuration the env simulates: ``ecfg.config`` (the paper case by default, or a YAML file)
+    with the env's model, rig, top drive and ending on a bounce; ``ecfg.dt`` overrides the step (a
+    file's ``dt: auto`` is resolved again for the model simulated)."""
+    base = ecfg.config
+    auto = False  # a YAML file's numerics.dt: auto (resolved for the file's model)
+    if base is None:
+        base = default_config()
+    elif not isinstance(base, DrillConfig):
+        raw = read_yaml(base)
+        auto = isinstance(raw, dict) and str((raw.get("numerics") or {}).get("dt", "")).strip().lower() == "auto"
+        base = load_config(base)
+    top: dict[str, Any] = {"mode": ecfg.rig, "inertia": ecfg.top_drive_inertia, "torque_limit": ecfg.torque_limit,
+                           "kp": ecfg.stiff_kp, "ki": ecfg.stiff_ki}
+    over: dict[str, Any] = {"model": ecfg.model, "top": top, "numerics.on_bounce": "stop" if ecfg.terminate_on_bounce else "continue"}
+    if ecfg.dt is not None:
+        over["numerics.dt"] = ecfg.dt
+    elif auto and base.model != ecfg.model:
+        over["numerics.dt"] = "auto"  # resolved again, for the model simulated
+    try:
+        return base.replace(**over)
+    except ConfigError as exc:
+        raise ConfigError(f"invalid DrillString environment option (physics): {exc}") from None
+
+
+def steps_per_interval(control_dt: float, dt: float) -> int:
+    """Integration steps per control interval; :class:`ConfigError` unless ``control_dt`` is a whole multiple of ``dt``."""
+    n = int(round(control_dt / dt))
+    if n < 1 or abs(n * dt - control_dt) > 1e-9 * control_dt:
+        raise ConfigError(f"control_dt = {control_dt!r} s must be a whole multiple of the step dt = {dt:g} s (valid: k × {dt:g}, k >= 1)")
+    return n
+
+
+def scenario_limits(ecfg: EnvConfig, W_fs: float, w_max: float, scenario_ranges: bool) -> dict[str, dict[str, Any]]:
+    """The valid values of each scenario quantity on a string of wear-flat threshold ``W_fs`` and
+    largest surface WOB ``w_max`` [N] (a drawn range must lie inside, a pinned value too); with
+    ``scenario_ranges`` the configured ``wob_kn_range`` is checked against them."""
+    lim = SCENARIO_LIMITS
+    limits: dict[str, dict[str, Any]] = {
+        "rpm": dict(lo=max(lim["rpm"][0], ecfg.rpm_limits[0]), hi=min(lim["rpm"][1], ecfg.rpm_limits[1]), unit="rev/min",
+                    why=f"inside rpm_limits = {ecfg.rpm_limits!r}"),
+        "wob_kn": dict(lo=max(lim["wob_kn"][0], W_fs / 1e3), hi=min(lim["wob_kn"][1], w_max / 1e3), open_lo=True, open_hi=True,
+                       unit="kN", why="above the wear-flat threshold W_fs, below 90% of the string weight"),
+        "epsilon_mpa": dict(lo=lim["epsilon_mpa"][0], hi=lim["epsilon_mpa"][1], unit="MPa"),
+        "mu": dict(lo=lim["mu"][0], hi=lim["mu"][1]),
+        "perturbation": dict(lo=lim["perturbation"][0], hi=lim["perturbation"][1] if scenario_ranges else math.inf, unit="rad"),
+    }
+    for bound in (ecfg.wob_kn_range if scenario_ranges else ()):
+        try:
+            check_scenario_value("wob_kn", bound, **limits["wob_kn"])
+        except ValueError:
+            wl = limits["wob_kn"]
+            raise ConfigError(
+                f"wob_kn_range = {ecfg.wob_kn_range!r} kN must lie inside ({wl['lo']:.4g}, {wl['hi']:.4g}) kN "
+                f"(above the wear-flat threshold W_fs, below 90% of the string weight)"
+            ) from None
+    return limits
+
+
+def pack_env_params(ecfg: EnvConfig, n_steps: int, w_min: float, w_max: float, weight: float, delay: int, latency: int,
+                    telemetry_every: int, bit_radius: float) -> np.ndarray:
+    """The kernel's env parameters (:data:`drill_env.envs.spec.ENV_PARAMS`, every slot by name)."""
+    cdt = ecfg.control_dt
+    values = {
+        "nsteps": n_steps,
+        "mode": 1.0 if ecfg.action_mode == "increment" else 0.0,
+        "band_om": ecfg.rpm_band * RPM,
+        "band_w": ecfg.wob_band_kn * 1e3,
+        "rate_om": ecfg.rpm_rate * RPM * cdt,
+        "rate_w": ecfg.wob_rate_kn * 1e3 * cdt,
+        "om_min": ecfg.rpm_limits[0] * RPM,
+        "om_max": ecfg.rpm_limits[1] * RPM,
+        "w_min": w_min,
+        "w_max": w_max,
+        "weight": weight,
+        "cdt": cdt,
+        "ema": min(1.0, cdt / ecfg.speed_ema_tau),
+        "downhole": 1.0 if ecfg.downhole else 0.0,
+        "delay": delay,
+        "latency": latency,
+        "telemetry_every": telemetry_every,
+        "high": OBS_HIGH,
+        "bit_area": math.pi * bit_radius**2,
+    }
+    values.update({f"w_{t.name}": getattr(ecfg, t.weight) for t in spec.TERMS})
+    values.update({f"s_{q}": spec.SCALES[q] for q in spec.KERNEL_SCALES})
+    return np.array(spec.ENV_PARAMS.pack(values))
+
+
 class Physics:
     """The drilling system and kernel parameters of one environment configuration.
 
@@ -44,120 +133,30 @@ class Physics:
 
     def __init__(self, ecfg: EnvConfig, scenario_ranges: bool = True) -> None:
         self.ecfg = ecfg
-        base = ecfg.config
-        auto = False  # a YAML file's numerics.dt: auto (resolved for the file's model)
-        if base is None:
-            base = default_config()
-        elif not isinstance(base, DrillConfig):
-            raw = read_yaml(base)
-            auto = isinstance(raw, dict) and str((raw.get("numerics") or {}).get("dt", "")).strip().lower() == "auto"
-            base = load_config(base)
-        top: dict[str, Any] = {"mode": ecfg.rig, "inertia": ecfg.top_drive_inertia, "torque_limit": ecfg.torque_limit,
-                               "kp": ecfg.stiff_kp, "ki": ecfg.stiff_ki}
-        over: dict[str, Any] = {"model": ecfg.model, "top": top,
-                                "numerics.on_bounce": "stop" if ecfg.terminate_on_bounce else "continue"}
-        if ecfg.dt is not None:
-            over["numerics.dt"] = ecfg.dt
-        elif auto and base.model != ecfg.model:
-            over["numerics.dt"] = "auto"  # resolved again, for the model simulated
-        try:
-            cfg = base.replace(**over)
-        except ConfigError as exc:
-            raise ConfigError(f"invalid DrillString environment option (physics): {exc}") from None
-        self.cfg = cfg
+        self.cfg = cfg = physics_config(ecfg)
         # the cutting stiffness n a ζ ε enters the stability limit: check the strongest rock drawn
         if scenario_ranges:
             try:
                 self.check_rock(ecfg.epsilon_mpa_range[1])
             except ConfigError as exc:
                 raise ConfigError(f"epsilon_mpa_range = {ecfg.epsilon_mpa_range!r} reaches a rock too stiff for dt: {exc}") from None
-        self.template = DrillSystem(cfg)
-        t = self.template
-        dt = t.dt
-        n = int(round(ecfg.control_dt / dt))
-        if n < 1 or abs(n * dt - ecfg.control_dt) > 1e-9 * ecfg.control_dt:
-            raise ConfigError(f"control_dt = {ecfg.control_dt!r} s must be a whole multiple of the step dt = {dt:g} s (valid: k × {dt:g}, k >= 1)")
-        self.n_steps = n
-        # whole numbers of control intervals (EnvConfig has checked that they are)
-        cdt = ecfg.control_dt
-        self._realism_bounds(ecfg)
-        nd = self.delay
-        nl = self.latency
-        self.telemetry_every = max(1, whole_intervals("telemetry_period", ecfg.telemetry_period, cdt, math.inf))
+        self.template = t = DrillSystem(cfg)
+        self.n_steps = steps_per_interval(ecfg.control_dt, t.dt)
+        self._realism_bounds(ecfg)  # whole numbers of control intervals (EnvConfig has checked that they are)
+        self.telemetry_every = max(1, whole_intervals("telemetry_period", ecfg.telemetry_period, ecfg.control_dt, math.inf))
         # the env state: the X_* slots, then the latency ring buffer (speed, surface WOB) of the largest latency
-        self.es_size = K.X_SIZE + 2 * nl
+        self.es_size = K.X_SIZE + 2 * self.latency
         self.constants = c = t.constants  # the configuration's DerivedConstants (drill_env.constants)
         self.W_fs = c.W_fs
         self.weight = float(t.model.axial.force.sum())
-        w_min = self.W_fs + 500.0
-        w_max = 0.9 * self.weight
-        # the valid values of each scenario quantity: a drawn range must lie inside, a pinned value too
-        lim = SCENARIO_LIMITS
-        self.scenario_limits: dict[str, dict[str, Any]] = {
-            "rpm": dict(lo=max(lim["rpm"][0], ecfg.rpm_limits[0]), hi=min(lim["rpm"][1], ecfg.rpm_limits[1]), unit="rev/min",
-                        why=f"inside rpm_limits = {ecfg.rpm_limits!r}"),
-            "wob_kn": dict(lo=max(lim["wob_kn"][0], self.W_fs / 1e3), hi=min(lim["wob_kn"][1], w_max / 1e3), open_lo=True, open_hi=True,
-                           unit="kN", why="above the wear-flat threshold W_fs, below 90% of the string weight"),
-            "epsilon_mpa": dict(lo=lim["epsilon_mpa"][0], hi=lim["epsilon_mpa"][1], unit="MPa"),
-            "mu": dict(lo=lim["mu"][0], hi=lim["mu"][1]),
-            "perturbation": dict(lo=lim["perturbation"][0], hi=lim["perturbation"][1] if scenario_ranges else math.inf, unit="rad"),
-        }
-        for bound in (ecfg.wob_kn_range if scenario_ranges else ()):
-            try:
-                check_scenario_value("wob_kn", bound, **self.scenario_limits["wob_kn"])
-            except ValueError:
-                wl = self.scenario_limits["wob_kn"]
-                raise ConfigError(
-                    f"wob_kn_range = {ecfg.wob_kn_range!r} kN must lie inside ({wl['lo']:.4g}, {wl['hi']:.4g}) kN "
-                    f"(above the wear-flat threshold W_fs, below 90% of the string weight)"
-                ) from None
+        w_min, w_max = self.W_fs + 500.0, 0.9 * self.weight
+        self.scenario_limits = scenario_limits(ecfg, self.W_fs, w_max, scenario_ranges)
         self.zeta_p = float(c.zeta_p)
-        J = ecfg.top_drive_inertia
         self.stiff_gains = (t.kp, t.ki)
-        d = ecfg.drive
-        if ecfg.rig == "imposed":
-            self.drive_gains = None
-        elif d == "stiff":
-            self.drive_gains = (t.kp, t.ki, 0.0, 1.0)
-        elif d == "soft_speed":
-            kp = ecfg.soft_speed_kp if ecfg.soft_speed_kp is not None else 2.0 * self.zeta_p
-            f_s = ecfg.soft_speed_frequency_hz
-            if f_s is None:  # tuned to the simulated string: its first torsional mode with the top held
-                f_s = float(natural_frequencies(cfg.replace(top={"mode": "imposed"}))["torsional_hz"][0])
-            self.soft_speed_frequency_hz = f_s
-            self.drive_gains = (kp, J * (2 * math.pi * f_s) ** 2, 0.0, 1.0)
-        elif d == "soft_torque":
-            g = ecfg.soft_torque_gain if ecfg.soft_torque_gain is not None else 0.5 / self.zeta_p
-            self.drive_gains = (t.kp, t.ki, g, ecfg.soft_torque_tau)
-        else:  # z_torque
-            g = ecfg.z_torque_gain if ecfg.z_torque_gain is not None else 1.0 / self.zeta_p
-            self.drive_gains = (t.kp, t.ki, g, ecfg.z_torque_tau)
-        rpm = RPM
-        ep = np.zeros(K.E_SIZE)
-        ep[K.E_NSTEPS] = n
-        ep[K.E_MODE] = 1.0 if ecfg.action_mode == "increment" else 0.0
-        ep[K.E_BAND_OM] = ecfg.rpm_band * rpm
-        ep[K.E_BAND_W] = ecfg.wob_band_kn * 1e3
-        ep[K.E_RATE_OM] = ecfg.rpm_rate * rpm * ecfg.control_dt
-        ep[K.E_RATE_W] = ecfg.wob_rate_kn * 1e3 * ecfg.control_dt
-        ep[K.E_OM_MIN] = ecfg.rpm_limits[0] * rpm
-        ep[K.E_OM_MAX] = ecfg.rpm_limits[1] * rpm
-        ep[K.E_W_MIN] = w_min
-        ep[K.E_W_MAX] = w_max
-        ep[K.E_WEIGHT] = self.weight
-        ep[K.E_CDT] = ecfg.control_dt
-        ep[K.E_EMA] = min(1.0, ecfg.control_dt / ecfg.speed_ema_tau)
-        ep[K.E_DOWNHOLE] = 1.0 if ecfg.downhole else 0.0
-        ep[K.E_DELAY] = nd
-        ep[K.E_LATENCY] = nl
-        ep[K.E_TELEMETRY_EVERY] = self.telemetry_every
-        for slot, term in zip(K.E_TERM_WEIGHTS, spec.TERMS):
-            ep[slot] = getattr(ecfg, term.weight)
-        for quantity, slot in K.E_SCALES.items():
-            ep[slot] = spec.SCALES[quantity]
-        ep[K.E_HIGH] = OBS_HIGH
-        ep[K.E_BIT_AREA] = math.pi * cfg.bit.radius**2
-        self.ep = ep
+        self._drive_inputs = DriveInputs(ecfg, self.stiff_gains, self.zeta_p, cfg)
+        self.drive_gains = None if ecfg.rig == "imposed" else DRIVES[ecfg.drive].gains(self._drive_inputs)
+        self.ep = pack_env_params(ecfg, self.n_steps, w_min, w_max, self.weight, self.delay, self.latency, self.telemetry_every,
+                                  cfg.bit.radius)
         # the well-context entries (drill_env.envs.spec, rows well_*): physical values and, scaled, the
         # X_CTX slots of the env state (constant per episode)
         # (one eigenvalue problem for both: the description's f1 is the context's)
@@ -165,11 +164,16 @@ class Physics:
         self.well_context = well_context(cfg, f1_hz=self._description["f1_hz"])
         self.context = np.array([self.well_context[k] / spec.observation(k).scale for k in K.CONTEXT_NAMES])
         self.n_obs = len(observation_names(ecfg.downhole))
-        self.dbuf_rows = nd + 1
+        self.dbuf_rows = self.delay + 1
         self.measured = np.array(spec.measured_indices(ecfg.downhole), dtype=np.intp)
         self.measured_surface = self.measured < K.N_SURFACE  # mask of the measured entries that are surface ones
         #: end states of wholly pinned warm-ups (:meth:`reset_system`), most recent last
         self.warm_cache: OrderedDict[tuple, tuple] = OrderedDict()
+
+    @property
+    def soft_speed_frequency_hz(self) -> float:
+        """The soft-speed drive's tuning frequency ``f_s`` on this string [Hz] (:func:`drill_env.envs.drives.soft_speed_frequency`)."""
+        return soft_speed_frequency(self._drive_inputs)
 
     def _realism_bounds(self, ecfg: EnvConfig) -> None:
         """:attr:`realism`: per knob (:data:`REALISM_KEYS`) the (low, high) an episode's value lies in

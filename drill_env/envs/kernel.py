@@ -18,61 +18,63 @@ from .. import metrics as M
 from ..units import RPM
 from . import spec
 
-# ---- env parameters (shared by all systems of one env) -----------------------------------
-E_NSTEPS = 0  # physics steps per control interval
-E_MODE = 1  # 0 absolute, 1 increment
-E_BAND_OM = 2  # rig-speed band half-width [rad/s]
-E_BAND_W = 3  # surface-WOB band half-width [N]
-E_RATE_OM = 4  # largest set-point change per interval [rad/s]
-E_RATE_W = 5  # [N]
-E_OM_MIN = 6
-E_OM_MAX = 7
-E_W_MIN = 8  # absolute surface-WOB limits [N]
-E_W_MAX = 9
-E_WEIGHT = 10  # buoyed string weight [N]: hook = weight - surface WOB
-E_CDT = 11  # control interval [s]
-E_EMA = 12  # EMA coefficient per interval, control_dt / tau
-E_DOWNHOLE = 13
-E_DELAY = 14  # the largest telemetry delay of an episode [intervals] (the telemetry buffer holds it; the episode's: X_DELAY)
-E_W_ROP = 15
-E_W_FLUCT = 16
-E_W_STUCK = 17
-E_W_DEV = 18
-E_W_ACT = 19
-E_BOUNCE = 20  # penalty of a lift-off that ends the episode (terminate_on_bounce)
-E_S_OM = 21  # observation scales
-E_S_T = 22
-E_S_W = 23
-E_S_V = 24
-E_S_D = 25
-E_HIGH = 26  # observation bound
-E_BIT_AREA = 27  # π a^2 [m^2]
-E_W_OFF = 28  # weight of the fraction of the interval off bottom
-E_W_BACK = 29  # weight of the fraction of the interval turning backwards
-E_LATENCY = 30  # the largest set-point latency of an episode [intervals] (the latency buffer holds it; the episode's: X_LATENCY)
-E_TELEMETRY_EVERY = 31  # downhole entries refreshed every this many intervals (1: every interval)
-E_SIZE = 32
+# ---- the packed arrays: slot indices derived from their tables in drill_env.envs.spec ----------
+# (plain module-level ints: numba freezes them as compile-time constants)
+_E = spec.ENV_PARAMS  # env parameters, shared by every row of one configuration
+E_NSTEPS = _E["nsteps"]
+E_MODE = _E["mode"]
+E_BAND_OM = _E["band_om"]
+E_BAND_W = _E["band_w"]
+E_RATE_OM = _E["rate_om"]
+E_RATE_W = _E["rate_w"]
+E_OM_MIN = _E["om_min"]
+E_OM_MAX = _E["om_max"]
+E_W_MIN = _E["w_min"]
+E_W_MAX = _E["w_max"]
+E_WEIGHT = _E["weight"]
+E_CDT = _E["cdt"]
+E_EMA = _E["ema"]
+E_DOWNHOLE = _E["downhole"]
+E_DELAY = _E["delay"]
+E_LATENCY = _E["latency"]
+E_TELEMETRY_EVERY = _E["telemetry_every"]
+E_HIGH = _E["high"]
+E_BIT_AREA = _E["bit_area"]
+E_W_ROP = _E["w_rop"]  # the reward terms' weights
+E_W_FLUCTUATION = _E["w_fluctuation"]
+E_W_STUCK = _E["w_stuck"]
+E_W_SPEED_DEVIATION = _E["w_speed_deviation"]
+E_W_ACTION = _E["w_action"]
+E_W_OFF_BOTTOM = _E["w_off_bottom"]
+E_W_BACKWARD = _E["w_backward"]
+E_W_BOUNCE = _E["w_bounce"]
+E_S_SPEED = _E["s_speed"]  # observation scales
+E_S_TORQUE = _E["s_torque"]
+E_S_FORCE = _E["s_force"]
+E_S_VELOCITY = _E["s_velocity"]
+E_S_DEPTH_OF_CUT = _E["s_depth_of_cut"]
+E_SIZE = _E.size
 
-# ---- env state (per system) ---------------------------------------------------------------
-X_SP_OM = 0  # commanded rig-speed set-point (band and rate limits applied) [rad/s]
-X_SP_W = 1  # commanded surface WOB [N]
-X_TGT_OM = 2  # target (increment mode) [rad/s]
-X_TGT_W = 3
-X_PREV_A0 = 4  # previous action
-X_PREV_A1 = 5
-X_EMA_OM = 6  # EMA of the set-point [rad/s]
-X_NOM_OM = 7  # scenario's nominal rig speed [rad/s]
-X_NOM_W = 8  # nominal surface WOB [N]
-X_ROP_NOM = 9  # steady ROP at the nominal set-points [m/s]
-X_DPTR = 10  # telemetry ring-buffer pointer
-X_STEPS = 11  # control intervals since reset
-X_DRV_OM = 12  # rig-speed set-point the top drive follows (X_SP_OM of X_LATENCY intervals earlier) [rad/s]
-X_DRV_W = 13  # surface WOB the hook applies [N]
-X_LPTR = 14  # latency ring-buffer pointer
-X_LATENCY = 15  # the episode's set-point latency L [intervals]: the drive follows the commanded set-points L later
-X_DELAY = 16  # the episode's telemetry delay D [intervals]: the downhole entries are those of D intervals ago
-X_NOISE = 17  # the episode's observation noise σ (added by the Python layer, drill_env.envs.core.Physics.add_noise)
-X_CTX = 18  # the well-context entries, already scaled (spec.CONTEXT_NAMES; constant per episode, set at reset)
+_X = spec.ENV_STATE  # env state, per row
+X_SP_OM = _X["sp_om"]
+X_SP_W = _X["sp_w"]
+X_TGT_OM = _X["tgt_om"]
+X_TGT_W = _X["tgt_w"]
+X_PREV_A0 = _X["prev_a0"]
+X_PREV_A1 = _X["prev_a1"]
+X_EMA_OM = _X["ema_om"]
+X_NOM_OM = _X["nom_om"]
+X_NOM_W = _X["nom_w"]
+X_ROP_NOM = _X["rop_nom"]
+X_DPTR = _X["dptr"]
+X_STEPS = _X["steps"]
+X_DRV_OM = _X["drv_om"]
+X_DRV_W = _X["drv_w"]
+X_LPTR = _X["lptr"]
+X_LATENCY = _X["latency"]
+X_DELAY = _X["delay"]
+X_NOISE = _X["noise"]  # (added by the Python layer, drill_env.envs.core.Physics.add_noise)
+X_CTX = _X.size  # the well-context entries, already scaled (spec.CONTEXT_NAMES; constant per episode, set at reset)
 X_SIZE = X_CTX + len(spec.CONTEXT_NAMES)
 # (X_LATENCY, X_DELAY, X_NOISE are set at reset: fixed by the options or drawn per episode)
 # then the latency ring buffer, sized for the largest latency E_LATENCY: with X_LATENCY = L > 0 its
@@ -93,25 +95,60 @@ N_DOWN = len(DOWN_NAMES)
 N_CONTEXT = len(CONTEXT_NAMES)
 # measured surface entries (noise applies; every downhole entry is measured)
 MEASURED_SURFACE = tuple(i for i in spec.measured_indices(False))
-#: the env parameter slot of each reward term's weight, in the order of TERMS
-E_TERM_WEIGHTS = (E_W_ROP, E_W_FLUCT, E_W_STUCK, E_W_DEV, E_W_ACT, E_W_OFF, E_W_BACK, E_BOUNCE)
-#: the env parameter slot of each observation scale (spec.SCALES quantity)
-E_SCALES = {"speed": E_S_OM, "torque": E_S_T, "force": E_S_W, "velocity": E_S_V, "depth_of_cut": E_S_D}
 
-# the order in which _observe_one and _env_step_one write them (a new entry needs its line there)
-_WRITTEN_OBS = ("top_drive_speed", "surface_torque", "hook_load_wob", "block_velocity", "rig_speed_setpoint", "prev_action_speed",
-                "prev_action_wob", "nominal_speed", "nominal_wob", "speed_deviation_avg", "bit_speed_min", "bit_speed_mean",
-                "bit_speed_max", "wob", "tob", "depth_of_cut", "bit_velocity", "stuck_fraction", "off_bottom_fraction",
-                "well_length", "well_pipe_impedance", "well_f1", "well_bha_weight", "well_bit_radius", "well_max_inclination",
-                "well_off_bottom_torque")
-_WRITTEN_TERMS = ("rop", "fluctuation", "stuck", "speed_deviation", "action", "off_bottom", "backward", "bounce")
-_WRITTEN_METRICS = ("interval_stick_slip_index", "stuck_fraction", "rop_m_per_h", "mse_mpa", "bit_rpm_mean", "rig_rpm_setpoint",
-                    "surface_wob_kn", "bounced", "backward_rotation", "off_bottom_fraction", "backward_fraction")
-if SURFACE_NAMES + DOWN_NAMES + CONTEXT_NAMES != _WRITTEN_OBS or TERMS != _WRITTEN_TERMS or METRICS != _WRITTEN_METRICS:
-    raise ImportError("drill_env.envs.spec and the env kernel disagree on the order of the observations, reward terms or "
-                      "metrics: update kernel._observe_one / _env_step_one with the spec")
-M_BOUNCED = METRICS.index("bounced")
-M_BACKWARD = METRICS.index("backward_rotation")
+_O = spec.OBS_INDEX  # the surface entries (O_*) in the observation, the downhole ones (D_*) in a telemetry row
+O_TOP_DRIVE_SPEED = _O["top_drive_speed"]
+O_SURFACE_TORQUE = _O["surface_torque"]
+O_HOOK_LOAD_WOB = _O["hook_load_wob"]
+O_BLOCK_VELOCITY = _O["block_velocity"]
+O_RIG_SPEED_SETPOINT = _O["rig_speed_setpoint"]
+O_PREV_ACTION_SPEED = _O["prev_action_speed"]
+O_PREV_ACTION_WOB = _O["prev_action_wob"]
+O_NOMINAL_SPEED = _O["nominal_speed"]
+O_NOMINAL_WOB = _O["nominal_wob"]
+O_SPEED_DEVIATION_AVG = _O["speed_deviation_avg"]
+D_BIT_SPEED_MIN = _O["bit_speed_min"] - N_SURFACE
+D_BIT_SPEED_MEAN = _O["bit_speed_mean"] - N_SURFACE
+D_BIT_SPEED_MAX = _O["bit_speed_max"] - N_SURFACE
+D_WOB = _O["wob"] - N_SURFACE
+D_TOB = _O["tob"] - N_SURFACE
+D_DEPTH_OF_CUT = _O["depth_of_cut"] - N_SURFACE
+D_BIT_VELOCITY = _O["bit_velocity"] - N_SURFACE
+D_STUCK_FRACTION = _O["stuck_fraction"] - N_SURFACE
+D_OFF_BOTTOM_FRACTION = _O["off_bottom_fraction"] - N_SURFACE
+# (the well-context entries, last, are copied from the env state's X_CTX slots in their order)
+
+_T = {n: i for i, n in enumerate(TERMS)}
+T_ROP = _T["rop"]
+T_FLUCTUATION = _T["fluctuation"]
+T_STUCK = _T["stuck"]
+T_SPEED_DEVIATION = _T["speed_deviation"]
+T_ACTION = _T["action"]
+T_OFF_BOTTOM = _T["off_bottom"]
+T_BACKWARD = _T["backward"]
+T_BOUNCE = _T["bounce"]
+
+_M = {n: i for i, n in enumerate(METRICS)}
+M_INTERVAL_STICK_SLIP_INDEX = _M["interval_stick_slip_index"]
+M_STUCK_FRACTION = _M["stuck_fraction"]
+M_ROP_M_PER_H = _M["rop_m_per_h"]
+M_MSE_MPA = _M["mse_mpa"]
+M_BIT_RPM_MEAN = _M["bit_rpm_mean"]
+M_RIG_RPM_SETPOINT = _M["rig_rpm_setpoint"]
+M_SURFACE_WOB_KN = _M["surface_wob_kn"]
+M_BOUNCED = _M["bounced"]
+M_BACKWARD_ROTATION = _M["backward_rotation"]
+M_OFF_BOTTOM_FRACTION = _M["off_bottom_fraction"]
+M_BACKWARD_FRACTION = _M["backward_fraction"]
+
+# every row of the spec has its index here (its value is then written below): a row added to the
+# spec without one stops the import
+_UNWRITTEN = ([o.name for o in spec.OBSERVATIONS if not o.context and f"{'D' if o.downhole else 'O'}_{o.name.upper()}" not in globals()]
+              + [n for n in TERMS if f"T_{n.upper()}" not in globals()] + [n for n in METRICS if f"M_{n.upper()}" not in globals()]
+              + [n for n in _E.names if f"E_{n.upper()}" not in globals()] + [n for n in _X.names if f"X_{n.upper()}" not in globals()])
+if _UNWRITTEN:
+    raise ImportError(f"drill_env.envs.spec has entries the env kernel does not write: {_UNWRITTEN} (give each its index "
+                      f"constant and its value in drill_env/envs/kernel.py)")
 
 
 @njit(cache=True, inline="always")
@@ -123,16 +160,20 @@ def _clip(x, lo, hi):
     return x
 
 
+#: the action mapping of drill_env.envs.spec (its inverse, spec.action_for, is the controllers')
+_action_target = njit(cache=True, inline="always")(spec.action_target)
+
+
 @njit(cache=True)
 def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
     """Observation of the interval just simulated (``acc``); ``fill`` primes the telemetry buffer (every
     row). The buffer's ring is the first ``X_DELAY + 1`` rows of ``dbuf`` (it has rows for the largest delay)."""
     sc = state[2 * na + 2 * nt :]
     steps = acc[ig.A_STEPS]
-    s_om = ep[E_S_OM]
-    s_t = ep[E_S_T]
-    s_w = ep[E_S_W]
-    s_v = ep[E_S_V]
+    s_om = ep[E_S_SPEED]
+    s_t = ep[E_S_TORQUE]
+    s_w = ep[E_S_FORCE]
+    s_v = ep[E_S_VELOCITY]
     hi = ep[E_HIGH]
     if steps > 0.0:
         inv = 1.0 / steps
@@ -159,16 +200,16 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
         vbit = state[2 * na - 1]
         stuck = sc[ig.S_STUCK]
         off = 1.0 if sc[ig.S_DOC] < 0.0 else 0.0
-    obs[0] = _clip(top / s_om, -hi, hi)
-    obs[1] = _clip(tsurf / s_t, -hi, hi)
-    obs[2] = _clip((ep[E_WEIGHT] - sc[ig.S_SP_HOOK]) / s_w, -hi, hi)
-    obs[3] = _clip(state[na] / s_v, -hi, hi)
-    obs[4] = _clip(es[X_SP_OM] / s_om, -hi, hi)
-    obs[5] = es[X_PREV_A0]
-    obs[6] = es[X_PREV_A1]
-    obs[7] = _clip(es[X_NOM_OM] / s_om, -hi, hi)
-    obs[8] = _clip(es[X_NOM_W] / s_w, -hi, hi)
-    obs[9] = _clip((es[X_EMA_OM] - es[X_NOM_OM]) / ep[E_BAND_OM], -hi, hi)
+    obs[O_TOP_DRIVE_SPEED] = _clip(top / s_om, -hi, hi)
+    obs[O_SURFACE_TORQUE] = _clip(tsurf / s_t, -hi, hi)
+    obs[O_HOOK_LOAD_WOB] = _clip((ep[E_WEIGHT] - sc[ig.S_SP_HOOK]) / s_w, -hi, hi)
+    obs[O_BLOCK_VELOCITY] = _clip(state[na] / s_v, -hi, hi)
+    obs[O_RIG_SPEED_SETPOINT] = _clip(es[X_SP_OM] / s_om, -hi, hi)
+    obs[O_PREV_ACTION_SPEED] = es[X_PREV_A0]
+    obs[O_PREV_ACTION_WOB] = es[X_PREV_A1]
+    obs[O_NOMINAL_SPEED] = _clip(es[X_NOM_OM] / s_om, -hi, hi)
+    obs[O_NOMINAL_WOB] = _clip(es[X_NOM_W] / s_w, -hi, hi)
+    obs[O_SPEED_DEVIATION_AVG] = _clip((es[X_EMA_OM] - es[X_NOM_OM]) / ep[E_BAND_OM], -hi, hi)
     # the well context: the last N_CONTEXT entries (after the downhole ones when present), scaled at reset
     nc = obs.shape[0] - N_CONTEXT
     for k in range(N_CONTEXT):
@@ -185,15 +226,15 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
             rows_hi = ptr + 1
         for r in range(rows_lo, rows_hi):
             row = dbuf[r]
-            row[0] = _clip(om_min / s_om, -hi, hi)
-            row[1] = _clip(om_mean / s_om, -hi, hi)
-            row[2] = _clip(om_max / s_om, -hi, hi)
-            row[3] = _clip(wob / s_w, -hi, hi)
-            row[4] = _clip(tob / s_t, -hi, hi)
-            row[5] = _clip(doc / ep[E_S_D], -hi, hi)
-            row[6] = _clip(vbit / s_v, -hi, hi)
-            row[7] = stuck
-            row[8] = off
+            row[D_BIT_SPEED_MIN] = _clip(om_min / s_om, -hi, hi)
+            row[D_BIT_SPEED_MEAN] = _clip(om_mean / s_om, -hi, hi)
+            row[D_BIT_SPEED_MAX] = _clip(om_max / s_om, -hi, hi)
+            row[D_WOB] = _clip(wob / s_w, -hi, hi)
+            row[D_TOB] = _clip(tob / s_t, -hi, hi)
+            row[D_DEPTH_OF_CUT] = _clip(doc / ep[E_S_DEPTH_OF_CUT], -hi, hi)
+            row[D_BIT_VELOCITY] = _clip(vbit / s_v, -hi, hi)
+            row[D_STUCK_FRACTION] = stuck
+            row[D_OFF_BOTTOM_FRACTION] = off
         es[X_DPTR] = ptr
         # sample-and-hold telemetry: refreshed every E_TELEMETRY_EVERY intervals counted from the reset,
         # left as they are in between (they hold the last update, its noise included)
@@ -225,12 +266,9 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     om_hi = min(ep[E_OM_MAX], es[X_NOM_OM] + ep[E_BAND_OM])
     w_lo = max(ep[E_W_MIN], es[X_NOM_W] - ep[E_BAND_W])
     w_hi = min(ep[E_W_MAX], es[X_NOM_W] + ep[E_BAND_W])
-    if ep[E_MODE] > 0.0:
-        tgt_om = _clip(es[X_TGT_OM] + a0 * ep[E_RATE_OM], om_lo, om_hi)
-        tgt_w = _clip(es[X_TGT_W] + a1 * ep[E_RATE_W], w_lo, w_hi)
-    else:
-        tgt_om = _clip(es[X_NOM_OM] + a0 * ep[E_BAND_OM], om_lo, om_hi)
-        tgt_w = _clip(es[X_NOM_W] + a1 * ep[E_BAND_W], w_lo, w_hi)
+    inc = ep[E_MODE] > 0.0
+    tgt_om = _clip(_action_target(a0, es[X_NOM_OM], es[X_TGT_OM], ep[E_BAND_OM], ep[E_RATE_OM], inc), om_lo, om_hi)
+    tgt_w = _clip(_action_target(a1, es[X_NOM_W], es[X_TGT_W], ep[E_BAND_W], ep[E_RATE_W], inc), w_lo, w_hi)
     es[X_TGT_OM] = tgt_om
     es[X_TGT_W] = tgt_w
     new_om = sp_om + _clip(tgt_om - sp_om, -ep[E_RATE_OM], ep[E_RATE_OM])
@@ -293,29 +331,29 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
         off = 1.0 if stopped else 0.0
         back = 0.0
     dev = (es[X_EMA_OM] - nom) / ep[E_BAND_OM]
-    terms[0] = ep[E_W_ROP] * rop / es[X_ROP_NOM]
-    terms[1] = -ep[E_W_FLUCT] * fl
-    terms[2] = -ep[E_W_STUCK] * stuck
-    terms[3] = -ep[E_W_DEV] * dev * dev
-    terms[4] = -ep[E_W_ACT] * (da0 * da0 + da1 * da1)
-    terms[5] = -ep[E_W_OFF] * off
-    terms[6] = -ep[E_W_BACK] * back
-    terms[7] = -ep[E_BOUNCE] if stopped else 0.0
+    terms[T_ROP] = ep[E_W_ROP] * rop / es[X_ROP_NOM]
+    terms[T_FLUCTUATION] = -ep[E_W_FLUCTUATION] * fl
+    terms[T_STUCK] = -ep[E_W_STUCK] * stuck
+    terms[T_SPEED_DEVIATION] = -ep[E_W_SPEED_DEVIATION] * dev * dev
+    terms[T_ACTION] = -ep[E_W_ACTION] * (da0 * da0 + da1 * da1)
+    terms[T_OFF_BOTTOM] = -ep[E_W_OFF_BOTTOM] * off
+    terms[T_BACKWARD] = -ep[E_W_BACKWARD] * back
+    terms[T_BOUNCE] = -ep[E_W_BOUNCE] if stopped else 0.0
     total = 0.0
     for j in range(N_TERMS):
         total += terms[j]
     terms[R_TOTAL] = total
-    metrics[0] = ssi
-    metrics[1] = stuck
-    metrics[2] = rop * 3600.0
-    metrics[3] = mse
-    metrics[4] = om_mean / RPM
-    metrics[5] = new_om / RPM
-    metrics[6] = new_w / 1e3
-    metrics[7] = 1.0 if (stopped or off > 0.0) else 0.0
-    metrics[8] = 1.0 if back > 0.0 else 0.0
-    metrics[9] = off
-    metrics[10] = back
+    metrics[M_INTERVAL_STICK_SLIP_INDEX] = ssi
+    metrics[M_STUCK_FRACTION] = stuck
+    metrics[M_ROP_M_PER_H] = rop * 3600.0
+    metrics[M_MSE_MPA] = mse
+    metrics[M_BIT_RPM_MEAN] = om_mean / RPM
+    metrics[M_RIG_RPM_SETPOINT] = new_om / RPM
+    metrics[M_SURFACE_WOB_KN] = new_w / 1e3
+    metrics[M_BOUNCED] = 1.0 if (stopped or off > 0.0) else 0.0
+    metrics[M_BACKWARD_ROTATION] = 1.0 if back > 0.0 else 0.0
+    metrics[M_OFF_BOTTOM_FRACTION] = off
+    metrics[M_BACKWARD_FRACTION] = back
     return 1 if stopped else 0
 
 

@@ -36,6 +36,15 @@ __all__ = [
     "DOWN_NAMES",
     "CONTEXT_NAMES",
     "OBS_ADDED",
+    "OBS_INDEX",
+    "ActionEntry",
+    "ACTIONS",
+    "action_target",
+    "action_for",
+    "Layout",
+    "ENV_PARAMS",
+    "ENV_STATE",
+    "KERNEL_SCALES",
     "observation_names",
     "context_indices",
     "observation_scales",
@@ -175,7 +184,7 @@ METRICS: tuple[InfoMetric, ...] = (
     InfoMetric("backward_fraction", "–", "fraction of the interval turning backwards"),
 )
 
-#: extra ``info`` keys holding the value of another metric (kept for code written against drill-env 0.2)
+#: extra ``info`` keys holding the value of another metric under a second name
 INFO_ALIASES: dict[str, str] = {"stick_slip_index": "interval_stick_slip_index"}
 
 TERM_NAMES: tuple[str, ...] = tuple(t.name for t in TERMS)
@@ -200,6 +209,118 @@ for _o in OBSERVATIONS:
         OBS_ADDED[_o.added] = OBS_ADDED.get(_o.added, ()) + (_o.name,)
 
 _BY_NAME = {o.name: o for o in OBSERVATIONS}
+#: index of each observation in the full layout (``downhole=True``; the surface entries, first, have the
+#: same index without the downhole ones)
+OBS_INDEX: dict[str, int] = {o.name: i for i, o in enumerate(OBSERVATIONS)}
+
+
+# -------------------------------------------------------------------------- actions
+@dataclasses.dataclass(frozen=True)
+class ActionEntry:
+    """One action entry (``Box(-1, 1)``): the set-point it moves, within a band around the nominal one."""
+
+    setpoint: str  # what it sets
+    nominal: str  # the observation of the band's centre (absolute mode)
+    current: str  # the observation an increment counts from (the controllers' inverse, increment mode)
+    band: str  # EnvConfig option of the band's half-width
+    rate: str  # EnvConfig option of the rate limit
+
+
+ACTIONS: tuple[ActionEntry, ...] = (
+    ActionEntry("rig-speed set-point", "nominal_speed", "rig_speed_setpoint", "rpm_band", "rpm_rate"),
+    ActionEntry("surface weight-on-bit (string weight − hook load)", "nominal_wob", "hook_load_wob", "wob_band_kn", "wob_rate_kn"),
+)
+
+
+def action_target(a: float, nominal: float, target: float, band: float, step: float, increment: bool) -> float:
+    """The set-point target action ``a`` asks for, before the limits: absolute mode ``nominal + a ×
+    band``, increment mode the last ``target + a × step`` (``step``: the rate limit × ``control_dt``).
+    The env kernel compiles it (numba); :func:`action_for` inverts it."""
+    if increment:
+        return target + a * step
+    return nominal + a * band
+
+
+def action_for(setpoint: float, nominal: float, current: float, inv_band: float, inv_step: float, increment: bool) -> float:
+    """The action that asks for ``setpoint`` (the inverse of :func:`action_target`, ``current`` standing
+    for the last target in increment mode), clipped to [-1, 1]; ``inv_band = 1/band``, ``inv_step = 1/step``."""
+    a = (setpoint - current) * inv_step if increment else (setpoint - nominal) * inv_band
+    return -1.0 if a < -1.0 else (1.0 if a > 1.0 else a)
+
+
+# -------------------------------------------------------------------------- packed arrays
+class Layout:
+    """The slots of a packed float64 array of the kernel, in order: ``layout[name]`` is the index of
+    slot ``name``; :meth:`pack` builds the array from a value per slot (each slot exactly once)."""
+
+    def __init__(self, what: str, slots: Iterable[tuple[str, str]]) -> None:
+        self.what = what
+        self.slots: tuple[tuple[str, str], ...] = tuple(slots)  # (name, description)
+        self.names = tuple(n for n, _ in self.slots)
+        self.index = {n: i for i, n in enumerate(self.names)}
+        assert len(self.index) == len(self.names), f"{what}: a slot is named twice"
+        self.size = len(self.names)
+
+    def __getitem__(self, name: str) -> int:
+        return self.index[name]
+
+    def pack(self, values: dict[str, float]) -> list[float]:
+        """The array's values in slot order from ``{slot: value}`` (every slot, no other key)."""
+        if set(values) != set(self.names):
+            raise KeyError(f"{self.what}: missing {sorted(set(self.names) - set(values))}, unknown {sorted(set(values) - set(self.names))}")
+        return [float(values[n]) for n in self.names]
+
+
+#: the quantities whose scale the kernel divides by (the env parameters ``s_<quantity>``)
+KERNEL_SCALES = ("speed", "torque", "force", "velocity", "depth_of_cut")
+
+#: the env parameters, shared by every row of one configuration (``ep``, ``E_<NAME>`` in the kernel)
+ENV_PARAMS = Layout("env parameters", (
+    ("nsteps", "physics steps per control interval"),
+    ("mode", "action mode: 0 absolute, 1 increment"),
+    ("band_om", "rig-speed band half-width [rad/s]"),
+    ("band_w", "surface-WOB band half-width [N]"),
+    ("rate_om", "largest rig-speed set-point change per interval [rad/s]"),
+    ("rate_w", "largest surface-WOB change per interval [N]"),
+    ("om_min", "lowest rig-speed set-point [rad/s]"),
+    ("om_max", "highest rig-speed set-point [rad/s]"),
+    ("w_min", "lowest surface WOB [N]"),
+    ("w_max", "highest surface WOB [N]"),
+    ("weight", "buoyed string weight [N]: hook load = weight − surface WOB"),
+    ("cdt", "control interval [s]"),
+    ("ema", "EMA coefficient per interval, control_dt / speed_ema_tau"),
+    ("downhole", "1: the downhole entries are observed"),
+    ("delay", "the largest telemetry delay of an episode [intervals] (the telemetry buffer holds it; the episode's: x delay)"),
+    ("latency", "the largest set-point latency of an episode [intervals] (the latency buffer holds it; the episode's: x latency)"),
+    ("telemetry_every", "downhole entries refreshed every this many intervals (1: every interval)"),
+    ("high", "observation bound"),
+    ("bit_area", "π a² [m²]"),
+    *((f"w_{t.name}", f"weight of reward_{t.name} (option {t.weight})") for t in TERMS),
+    *((f"s_{q}", f"observation scale of a {q.replace('_', ' ')}") for q in KERNEL_SCALES),
+))
+
+#: the env state of a row (``es``, ``X_<NAME>`` in the kernel); the well-context entries follow it, then
+#: the latency ring buffer (see :data:`drill_env.envs.kernel.X_SIZE`)
+ENV_STATE = Layout("env state", (
+    ("sp_om", "commanded rig-speed set-point (band and rate limits applied) [rad/s]"),
+    ("sp_w", "commanded surface WOB [N]"),
+    ("tgt_om", "target (increment mode) [rad/s]"),
+    ("tgt_w", "target surface WOB (increment mode) [N]"),
+    ("prev_a0", "previous action 0"),
+    ("prev_a1", "previous action 1"),
+    ("ema_om", "EMA of the set-point [rad/s]"),
+    ("nom_om", "scenario's nominal rig speed [rad/s]"),
+    ("nom_w", "nominal surface WOB [N]"),
+    ("rop_nom", "steady ROP at the nominal set-points [m/s]"),
+    ("dptr", "telemetry ring-buffer pointer"),
+    ("steps", "control intervals since reset"),
+    ("drv_om", "rig-speed set-point the top drive follows (sp_om of latency intervals earlier) [rad/s]"),
+    ("drv_w", "surface WOB the hook applies [N]"),
+    ("lptr", "latency ring-buffer pointer"),
+    ("latency", "the episode's set-point latency L [intervals]: the drive follows the commanded set-points L later"),
+    ("delay", "the episode's telemetry delay D [intervals]: the downhole entries are those of D intervals ago"),
+    ("noise", "the episode's observation noise σ (added by the Python layer)"),
+))
 
 
 def observation_names(downhole: bool = True) -> list[str]:
