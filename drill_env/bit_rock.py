@@ -94,6 +94,26 @@ __all__ = [
 ]
 
 
+#: the slots of the packed law (:meth:`BitRockLaw.array`), in order; the kernels read ``law[L_<NAME>]``
+LAW_SLOTS: tuple[tuple[str, str], ...] = (
+    ("blades", "number of blades n"),
+    ("k_w", "cutting force per depth of cut a ζ ε [N/m]"),
+    ("k_t", "cutting torque per depth of cut ½ a² ε [N m/m]"),
+    ("w_fs", "wear-flat threshold W_fs [N]"),
+    ("t_fs", "wear-flat torque T_fs [N m]"),
+    ("arm", "friction arm T_f / W_f [m]"),
+    ("hindered", "1: backward_rotation hindered, 0: allowed"),
+)
+_LAW = {name: i for i, (name, _) in enumerate(LAW_SLOTS)}
+L_BLADES = _LAW["blades"]  # (plain module-level ints: numba freezes them as compile-time constants)
+L_K_W = _LAW["k_w"]
+L_K_T = _LAW["k_t"]
+L_W_FS = _LAW["w_fs"]
+L_T_FS = _LAW["t_fs"]
+L_ARM = _LAW["arm"]
+L_HINDERED = _LAW["hindered"]
+
+
 class BitRockLaw:
     """The interface constants of one configuration, and the steady-drilling formulas.
 
@@ -126,8 +146,10 @@ class BitRockLaw:
         return cls(b.radius, b.blades, b.wear_flat_length, b.gamma, r.epsilon, r.zeta, r.sigma, r.mu, b.backward_rotation)
 
     def array(self) -> np.ndarray:
-        hindered = 1.0 if self.backward_rotation == "hindered" else 0.0
-        return np.array([float(self.n), self.K_w, self.K_t, self.W_fs, self.T_fs, self.friction_arm, hindered])
+        """The law's constants packed for the kernels, slot ``L_<NAME>`` of :data:`LAW_SLOTS` each."""
+        values = {"blades": float(self.n), "k_w": self.K_w, "k_t": self.K_t, "w_fs": self.W_fs, "t_fs": self.T_fs,
+                  "arm": self.friction_arm, "hindered": 1.0 if self.backward_rotation == "hindered" else 0.0}
+        return np.array([values[name] for name, _ in LAW_SLOTS])
 
     # steady drilling (docs/MODEL.md section 4)
     def depth_of_cut(self, wob: float) -> float:
@@ -230,7 +252,7 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     only the cutting faces engaged ahead hold its torque (band ``[0, T_c]``: ``LIFTING``). Forward
     slip follows Filippov's rule for the wear-flat force (:func:`_forward_slip`); backward rotation
     is held axially with the wear flats bearing ``min(W_r, W_fs)`` (:func:`_backward_slip`). With
-    ``law[6] = 1`` (``backward_rotation: hindered``, the paper's §2.3.3) a bit in contact never turns
+    ``law[L_HINDERED] = 1`` (``backward_rotation: hindered``, the paper's §2.3.3) a bit in contact never turns
     backwards: at rest it is held whatever the negative torque (:func:`backward_detected` flags the
     steps at which the allowed law would have turned it), and a bit that lands turning backwards
     (in flight nothing stops it) is brought to rest at once. With ``d < 0`` the bit is off bottom: no contact.
@@ -238,12 +260,12 @@ def solve_bit(law, Vf, Wf_, a_u, a_t, d, stuck, backward):
     Returns ``(V, Ω, W, T, W_f, regime)``: end-of-step velocities, weight and torque on bit,
     wear-flat normal force and regime code.
     """
-    K_w = law[1]
-    K_t = law[2]
-    W_fs = law[3]
-    T_fs = law[4]
-    arm = law[5]
-    hindered = law[6] > 0.0
+    K_w = law[L_K_W]
+    K_t = law[L_K_T]
+    W_fs = law[L_W_FS]
+    T_fs = law[L_T_FS]
+    arm = law[L_ARM]
+    hindered = law[L_HINDERED] > 0.0
     if d < 0.0:
         return Vf, Wf_, 0.0, 0.0, 0.0, BOUNCE
     W_c = K_w * d
@@ -338,13 +360,13 @@ def is_stuck(regime):
 
 @njit(cache=True, inline="always")
 def backward_detected(law, regime, T):
-    """With ``backward_rotation: hindered`` (``law[6] = 1``): a step at which the bit is held at rest
+    """With ``backward_rotation: hindered`` (``law[L_HINDERED] = 1``): a step at which the bit is held at rest
     under a torque below the band's lower end, where the allowed law would turn it backwards (the
     paper's criterion, eq. 47, for a bit held down: ``T < −T_fs``; ``T < 0`` for a lifted bit)."""
-    if law[6] <= 0.0:
+    if law[L_HINDERED] <= 0.0:
         return False
     if regime == STICK:
-        return T < -law[4]
+        return T < -law[L_T_FS]
     if regime == LIFTING:
         return T < 0.0
     return False
