@@ -120,7 +120,7 @@ class Tuning:
         return cls.for_physics(env_physics(env))
 
     @classmethod
-    def for_physics(cls, ph: _core.Physics) -> Tuning:
+    def for_physics(cls, ph: _core.StringSetup) -> Tuning:
         """:meth:`from_physics`, computed once per physics object (the wells env keeps a few)."""
         t = _TUNINGS.get(ph)
         if t is None:
@@ -130,10 +130,10 @@ class Tuning:
     @classmethod
     def from_env_kwargs(cls, **env_kwargs: Any) -> Tuning:
         """From environment keywords (those of ``gym.make("DrillString-v0", **env_kwargs)``)."""
-        return cls.from_physics(_core.Physics(make_env_config(**env_kwargs)))
+        return cls.from_physics(_core.StringSetup(make_env_config(**env_kwargs)))
 
     @classmethod
-    def from_physics(cls, ph: _core.Physics) -> Tuning:
+    def from_physics(cls, ph: _core.StringSetup) -> Tuning:
         ecfg, cfg = ph.ecfg, ph.cfg
         d = ph.constants  # drill_env.constants.DerivedConstants of the configuration
         fixed = cfg.replace(top={"mode": "imposed"})
@@ -180,7 +180,7 @@ class Tuning:
 _TUNINGS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def env_physics(env: Any) -> _core.Physics:
+def env_physics(env: Any) -> _core.StringSetup:
     """The physics a drill-env env (wrapped or not, single or batched) simulates now."""
     base = getattr(env, "unwrapped", env)
     physics = getattr(base, "physics", None)

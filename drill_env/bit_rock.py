@@ -137,7 +137,7 @@ class BitRockLaw:
         self.W_fs = wear_flat_threshold(radius, wear_flat_length, sigma)  # [N]
         self.friction_arm = friction_arm(radius, gamma, mu)  # T_f / W_f [m]
         # [N m]: ½ a² γ μ ℓ σ (drill_env.constants.wear_flat_torque) evaluated as arm × W_fs, the
-        # order the kernel has always used (equal to within one rounding)
+        # product the kernel's reference series are computed with (equal to within one rounding)
         self.T_fs = self.friction_arm * self.W_fs
 
     @classmethod

@@ -30,7 +30,7 @@ from gymnasium.vector.utils import batch_space
 
 from .envs.batch import EnvBatch, FixedPhysics, PhysicsSource
 from .envs.config import make_env_config, split_wells_kwargs
-from .envs.core import Physics
+from .envs.core import StringSetup
 from .envs.drill_string import bad_action_message
 
 if TYPE_CHECKING:
@@ -109,12 +109,12 @@ class DrillStringVectorEnv(VectorEnv):
         return self.batch.source
 
     @property
-    def physics(self) -> Physics:
+    def physics(self) -> StringSetup:
         """Sub-env 0's physics."""
         return self.batch.physics[0]
 
     @property
-    def sub_env_physics(self) -> list[Physics]:
+    def sub_env_physics(self) -> list[StringSetup]:
         return self.batch.physics
 
     @property

@@ -224,9 +224,9 @@ def test_batched_equals_single():
 
 def test_run_batch_matches_run():
     from drill_env.envs.config import make_env_config
-    from drill_env.envs.core import Physics
+    from drill_env.envs.core import StringSetup
 
-    ph = Physics(make_env_config(drive="z_torque"))
+    ph = StringSetup(make_env_config(drive="z_torque"))
     systems = [ph.new_system() for _ in range(2)]
     for s, w in zip(systems, (14e3, 15e3)):
         s.set_drive(*ph.drive_gains)

@@ -186,7 +186,7 @@ def test_native_batch_across_wells_is_single_envs_bit_for_bit(small_pool, realis
 
 
 def test_drawn_knobs_stay_per_sub_env_on_a_shared_physics(small_pool):
-    # two sub-envs on one pooled well share its Physics (and its ep): each keeps its own episode's
+    # two sub-envs on one pooled well share its StringSetup (and its ep): each keeps its own episode's
     # latency, delay and noise in its own env state, the shared parameters are not touched
     kw = dict(well_pool=small_pool[:1], control_dt=0.05, **DRAWN)
     venv = gym.make_vec(WELLS, num_envs=2, vectorization_mode="vector_entry_point", **kw).unwrapped

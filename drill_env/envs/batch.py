@@ -25,7 +25,7 @@ from gymnasium.vector import VectorEnv
 from .. import integrator as ig
 from . import kernel as K
 from .config import EnvConfig
-from .core import Physics
+from .core import StringSetup
 from .spec import FLAG_NAMES, INFO_ALIASES, METRIC_NAMES, TERM_KEYS
 
 __all__ = ["EnvBatch", "Episode", "FixedPhysics", "PhysicsSource", "step_info"]
@@ -34,10 +34,10 @@ __all__ = ["EnvBatch", "Episode", "FixedPhysics", "PhysicsSource", "step_info"]
 class Episode(NamedTuple):
     """What a physics source chose for one episode of one row."""
 
-    physics: Physics
-    options: Mapping[str, Any] | None  # the scenario options of Physics.reset_system
+    physics: StringSetup
+    options: Mapping[str, Any] | None  # the scenario options of StringSetup.reset_system
     lift_ok: bool = False  # the warm-up drills on through a lift-off (a well whose operating point bounces)
-    phases: int = 1  # start phases of a pooled well (Physics.reset_system)
+    phases: int = 1  # start phases of a pooled well (StringSetup.reset_system)
     well: Mapping[str, Any] | None = None  # info["well"] beyond the physics' description (None: the description only)
 
 
@@ -46,7 +46,7 @@ class PhysicsSource(Protocol):
 
     ecfg: EnvConfig
 
-    def initial_physics(self) -> Physics:
+    def initial_physics(self) -> StringSetup:
         """The physics before the first reset (it answers the questions asked before one)."""
 
     def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
@@ -58,9 +58,9 @@ class FixedPhysics:
 
     def __init__(self, ecfg: EnvConfig) -> None:
         self.ecfg = ecfg
-        self.physics = Physics(ecfg)
+        self.physics = StringSetup(ecfg)
 
-    def initial_physics(self) -> Physics:
+    def initial_physics(self) -> StringSetup:
         return self.physics
 
     def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
@@ -98,7 +98,7 @@ class EnvBatch:
         self.max_episode_steps = max_episode_steps
         self.num_threads = num_threads
         ph = source.initial_physics()
-        self.physics: list[Physics] = [ph] * n  # each row's physics
+        self.physics: list[StringSetup] = [ph] * n  # each row's physics
         self.n_obs = ph.n_obs
         t = ph.template
         # per row, the same size whatever the string
@@ -130,7 +130,7 @@ class EnvBatch:
         self.failed: list[int] | None = None  # the rows whose action failed in a step that stepped others
 
     # ------------------------------------------------------------------ storage
-    def _grow(self, ph: Physics) -> None:
+    def _grow(self, ph: StringSetup) -> None:
         """Widen the padded rows to hold the string of ``ph`` (copying the rows, re-pointing the systems)."""
         t = ph.template
         want = (ig.M_ROWS * t.na, ig.M_ROWS * t.nt, t.state.size, t.surface.size)
@@ -148,7 +148,7 @@ class EnvBatch:
                 s.state = self.state[i, : self.dims[i, 2]]
                 s.surface = self.surf[i, : self.dims[i, 3]]
 
-    def _install(self, i: int, ph: Physics) -> None:
+    def _install(self, i: int, ph: StringSetup) -> None:
         """Put row ``i`` on the string of ``ph``: its chains and parameters into row ``i``, a new system on views of it."""
         self._grow(ph)
         t = ph.template

@@ -27,7 +27,7 @@ Range = tuple[float, float]
 
 # absolute limits of each scenario quantity: of the ``<key>_range`` options and of a value pinned by
 # ``reset(options={key: value})`` (the env narrows rpm to rpm_limits and wob_kn to what the string
-# can hold, see drill_env.envs.core.Physics.scenario_limits)
+# can hold, see drill_env.envs.core.StringSetup.scenario_limits)
 SCENARIO_LIMITS: dict[str, tuple[float, float]] = {
     "rpm": (1.0, 1000.0),
     "wob_kn": (0.0, 1e4),

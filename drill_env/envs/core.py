@@ -23,14 +23,14 @@ from .drives import DRIVES, DriveInputs, soft_speed_frequency
 from .config import REALISM_KNOBS, SCENARIO_LIMITS, EnvConfig, check_scenario_value, whole_intervals
 from .spec import OBS_ADDED, OBS_HIGH, observation_names
 
-__all__ = ["Physics", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "REALISM_KEYS", "RESET_OPTION_KEYS",
+__all__ = ["StringSetup", "observation_names", "OBS_ADDED", "OBS_HIGH", "SCENARIO_KEYS", "REALISM_KEYS", "RESET_OPTION_KEYS",
            "strict_bool"]
 
 SCENARIO_KEYS = ("rpm", "wob_kn", "epsilon_mpa", "mu", "perturbation")
 #: the realism knobs of an episode (fixed, or drawn with ``<knob>_range``), in the order they are drawn
 REALISM_KEYS = tuple(REALISM_KNOBS)
 RESET_OPTION_KEYS = SCENARIO_KEYS + ("warmup",) + REALISM_KEYS
-#: warm-up end states kept per physics (:attr:`Physics.warm_cache`): a well pool's phases (up to 64) and
+#: warm-up end states kept per physics (:attr:`StringSetup.warm_cache`): a well pool's phases (up to 64) and
 #: their common warm-up, pinned scenarios
 WARM_CACHE_SIZE = 80
 
@@ -124,8 +124,12 @@ def pack_env_params(ecfg: EnvConfig, n_steps: int, w_min: float, w_max: float, w
     return np.array(spec.ENV_PARAMS.pack(values))
 
 
-class Physics:
-    """The drilling system and kernel parameters of one environment configuration.
+class StringSetup:
+    """One string configuration set up for the env: the configuration simulated (:attr:`cfg`) and a
+    template system (:attr:`template`, whose immutable model every row's system shares), the
+    kernel's packed env parameters (:attr:`ep`), the scenario limits, the drive's gains and the well
+    context; :meth:`reset_system` draws an episode's scenario and warms the string up (keeping the
+    end states of wholly pinned warm-ups in :attr:`warm_cache`). An env's ``physics`` is one.
 
     ``scenario_ranges=False`` (the wells env, whose scenario is the well's operating point): the
     scenario ranges of ``ecfg`` are not checked against this string, and a pinned perturbation may

@@ -11,7 +11,7 @@ from gymnasium.error import ResetNeeded
 from . import kernel as K
 from .batch import EnvBatch, FixedPhysics, PhysicsSource, step_info
 from .config import make_env_config
-from .core import Physics
+from .core import StringSetup
 from .render import Renderer
 from .spec import fill_docstring
 
@@ -308,7 +308,7 @@ class DrillStringEnv(gym.Env):
         return self.batch.source
 
     @property
-    def physics(self) -> Physics:
+    def physics(self) -> StringSetup:
         """The physics of the current episode."""
         return self.batch.physics[0]
 

@@ -5,7 +5,7 @@ A drive is the loop the top drive runs at every integration step: a PI speed loo
 torque high-passed with time constant ``tau`` (:func:`drill_env.integrator.run`, ``_top_boundary``).
 Each entry gives those four numbers for a configured string. :data:`DRIVES` is read by the option's
 values (:class:`~drill_env.envs.config.EnvConfig` ``drive``), the env core
-(:class:`~drill_env.envs.core.Physics`), and the sweep runners of ``agents/sweep.py`` (a
+(:class:`~drill_env.envs.core.StringSetup`), and the sweep runners of ``agents/sweep.py`` (a
 ``<name>_drive`` runner for every drive but ``stiff``, declared as entry points in ``pyproject.toml``).
 """
 

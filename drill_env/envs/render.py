@@ -17,14 +17,14 @@ if TYPE_CHECKING:
     import gymnasium as gym
 
     from ..system import DrillSystem
-    from .core import Physics
+    from .core import StringSetup
 
 WINDOW_S = 20.0
 COLS = ("t", "bit_min", "bit_mean", "bit_max", "top", "wob", "tob", "sp_om", "sp_w")
 
 
 class Renderer:
-    def __init__(self, env: gym.Env, physics: Physics) -> None:
+    def __init__(self, env: gym.Env, physics: StringSetup) -> None:
         self.env = env
         self.n = max(2, int(round(WINDOW_S / physics.ecfg.control_dt)))
         self.buf = np.full((self.n, len(COLS)), np.nan)

@@ -17,7 +17,7 @@ from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
 from . import spec
 from .batch import Episode
 from .config import MAX_POOL, WELLS_OPTIONS, EnvConfig, WellsOptions, make_env_config, split_wells_kwargs
-from .core import Physics
+from .core import StringSetup
 from .drill_string import DrillStringEnv
 
 __all__ = ["DrillStringWellsEnv", "WellSource", "as_well_config", "WELLS_OPTIONS", "draw_pool", "save_pool", "load_pool",
@@ -251,16 +251,16 @@ class WellSource:
             _check_pool_wells(ecfg, self.pool, f"well_pool = {n}")
         size = max(opts.physics_cache, keep_at_least, len(self.pool) if self.pool else 0)
         self.physics_cache = size
-        self._cache: OrderedDict[str, Physics] = OrderedDict()
+        self._cache: OrderedDict[str, StringSetup] = OrderedDict()
 
-    def physics_for(self, cfg: DrillConfig | None) -> Physics:
+    def physics_for(self, cfg: DrillConfig | None) -> StringSetup:
         """The physics of configuration ``cfg`` (None: the paper string) with the env's options,
         from the LRU cache (``physics_cache`` wells, at least the pool)."""
         key = "" if cfg is None else json.dumps(cfg.to_dict(), sort_keys=True, default=str)
         ph = self._cache.get(key)
         if ph is None:
             ecfg = self.ecfg.model_copy(update={"config": cfg})
-            ph = Physics(ecfg, scenario_ranges=False)
+            ph = StringSetup(ecfg, scenario_ranges=False)
             self._cache[key] = ph
             while len(self._cache) > self.physics_cache:
                 self._cache.popitem(last=False)
@@ -268,7 +268,7 @@ class WellSource:
             self._cache.move_to_end(key)
         return ph
 
-    def initial_physics(self) -> Physics:
+    def initial_physics(self) -> StringSetup:
         """The physics before the first reset: the pinned well, the pool's first, else the paper
         string (it answers the questions asked before a reset, e.g. a controller's first tuning)."""
         return self.physics_for(self.pool[0].config if self.pool else self.pinned)
@@ -288,7 +288,7 @@ class WellSource:
 
     def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
         """The well of an episode from ``rng`` and the reset ``options`` (``well`` pins one): its
-        physics, the scenario options of :meth:`Physics.reset_system`, the number of start phases
+        physics, the scenario options of :meth:`StringSetup.reset_system`, the number of start phases
         and ``info["well"]`` beyond the physics' description. The warm-up drills on through lift-offs
         (a well's scenario is not redrawn)."""
         if options is not None and not isinstance(options, Mapping):
@@ -398,7 +398,7 @@ class DrillStringWellsEnv(DrillStringEnv):
       :class:`drill_env.wells.Well`. Each reset then picks one of the pool's wells with ``np_random``
       instead of drawing a new one (``info["well"]["source"] = "pool"``, ``"pool_index"``): a fixed
       training set of wells, built once (about 0.3 s a well), whose warm-ups are simulated once and
-      restored after (:attr:`drill_env.envs.core.Physics.warm_cache`), so that a reset costs about a
+      restored after (:attr:`drill_env.envs.core.StringSetup.warm_cache`), so that a reset costs about a
       millisecond instead of 0.3–2 s. Training on a pool and evaluating with ``well_pool=None``
       (fresh wells) keeps the evaluation wells out of training. Not with ``config=``;
     * ``well_pool_seed`` (default 0): the seed of a pool drawn by number;
@@ -448,6 +448,6 @@ class DrillStringWellsEnv(DrillStringEnv):
         """``info["well"]`` of the current episode (None before the first reset)."""
         return self.batch.wells[0]
 
-    def physics_for(self, cfg: DrillConfig | None) -> Physics:
+    def physics_for(self, cfg: DrillConfig | None) -> StringSetup:
         """:meth:`WellSource.physics_for` of this env."""
         return self.source.physics_for(cfg)
