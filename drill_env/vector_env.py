@@ -28,7 +28,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .envs.batch import EnvBatch, FixedPhysics, PhysicsSource
+from .envs.batch import BatchView, EnvBatch, FixedPhysics, PhysicsSource
 from .envs.config import make_env_config, split_wells_kwargs
 from .envs.core import StringSetup
 from .envs.drill_string import bad_action_message
@@ -64,7 +64,7 @@ def check_batch_args(num_envs: Any, max_episode_steps: Any, render_mode: Any, nu
     return num_threads
 
 
-class DrillStringVectorEnv(VectorEnv):
+class DrillStringVectorEnv(BatchView, VectorEnv):
     """``num_envs`` drillstrings in one batch (options: those of :class:`~drill_env.envs.DrillStringEnv`),
     the ``num_envs``-row view of :class:`~drill_env.envs.batch.EnvBatch`.
 
@@ -104,15 +104,6 @@ class DrillStringVectorEnv(VectorEnv):
         self._needs_reset = True
 
     # ------------------------------------------------------------------ the batch
-    @property
-    def source(self) -> PhysicsSource:
-        return self.batch.source
-
-    @property
-    def physics(self) -> StringSetup:
-        """Sub-env 0's physics."""
-        return self.batch.physics[0]
-
     @property
     def sub_env_physics(self) -> list[StringSetup]:
         return self.batch.physics

@@ -28,7 +28,7 @@ from .config import EnvConfig
 from .core import StringSetup
 from .spec import FLAG_NAMES, INFO_ALIASES, METRIC_NAMES, TERM_KEYS
 
-__all__ = ["EnvBatch", "Episode", "FixedPhysics", "PhysicsSource", "step_info"]
+__all__ = ["BatchView", "EnvBatch", "Episode", "FixedPhysics", "PhysicsSource", "step_info"]
 
 
 class Episode(NamedTuple):
@@ -276,3 +276,19 @@ class EnvBatch:
             s.p = self.p[i]
             s.law_arr = self.law[i]
             self.systems.append(s)
+
+
+class BatchView:
+    """What the single env (one row) and the batched env (every row) read of their :class:`EnvBatch`, ``self.batch``."""
+
+    batch: EnvBatch
+
+    @property
+    def source(self) -> PhysicsSource:
+        """Where the episodes get their physics."""
+        return self.batch.source
+
+    @property
+    def physics(self) -> StringSetup:
+        """Row 0's physics (of its current episode)."""
+        return self.batch.physics[0]

@@ -9,9 +9,8 @@ import numpy as np
 from gymnasium.error import ResetNeeded
 
 from . import kernel as K
-from .batch import EnvBatch, FixedPhysics, PhysicsSource, step_info
+from .batch import BatchView, EnvBatch, FixedPhysics, PhysicsSource, step_info
 from .config import make_env_config
-from .core import StringSetup
 from .render import Renderer
 from .spec import fill_docstring
 
@@ -53,7 +52,7 @@ def bad_action_message(action: Any, shape: tuple, name: str = "action") -> str:
     return f"{name} must have shape {shape}, got {'a ragged sequence' if got is None else f'shape {got}'}: {action!r}"
 
 
-class DrillStringEnv(gym.Env):
+class DrillStringEnv(BatchView, gym.Env):
     r"""Mitigate torsional stick-slip of a 1.2 km drillstring while keeping the drilling rate.
 
     ## Description
@@ -303,15 +302,6 @@ class DrillStringEnv(gym.Env):
         self._needs_reset: bool | str = True
 
     # ------------------------------------------------------------------ the one row of the batch
-    @property
-    def source(self) -> PhysicsSource:
-        return self.batch.source
-
-    @property
-    def physics(self) -> StringSetup:
-        """The physics of the current episode."""
-        return self.batch.physics[0]
-
     @property
     def system(self) -> DrillSystem:
         return self.batch.systems[0]
