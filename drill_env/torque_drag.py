@@ -91,8 +91,11 @@ def torque_drag(
     if abs(L - survey[-1, 0]) > 1e-6 * max(L, 1.0):
         raise ValueError(f"the sections' length {L:g} m does not match the last station's MD {survey[-1, 0]:g} m")
     string = _SoftString(survey, secs, friction, float(axial_speed), float(rotary_speed))
-    # breakpoints: stations and section joints
+    # breakpoints: stations and section joints, those within rounding of another merged (the last
+    # joint is the sections' summed length, within 1e-6 of the last station)
     cuts = np.unique(np.concatenate([survey[:, 0], string.joints]))
+    cuts = cuts[np.concatenate([[True], np.diff(cuts) > 1e-9 * max(L, 1.0)])]
+    cuts[-1] = max(survey[-1, 0], L)
     y = np.array([-float(bit_force), float(bit_torque)])
     S, Fs, Ts, Ns = [], [], [], []
     for hi, lo in zip(cuts[::-1][:-1], cuts[::-1][1:]):

@@ -155,6 +155,14 @@ def test_soft_string_reference_against_closed_forms():
     turn = torque_drag([[0, 90, 0], [500, 90, 90]], [(500, 0.0, r)], mu, axial_speed=-1, bit_force=-1e5)
     assert turn.hook_load == pytest.approx(1e5 * math.exp(mu * math.pi / 2), rel=1e-9)
 
+    # a section joint within rounding of a station (a generated well's summed lengths) is one breakpoint
+    L = 795.4184555603567 + 4615.440063729570
+    bent = [[0, 0, 0], [795.4184555603567, 0, 0], [1308.2837910215094, 64.5, 110.0], [L + 3e-12, 64.5, 110.0]]
+    a = torque_drag(bent, [(L - 293.54, w, r), (293.54, 2 * w, r)], mu, rotary_speed=1.0)
+    b = torque_drag([[0, 0, 0], [795.4184555603567, 0, 0], [1308.2837910215094, 64.5, 110.0], [L, 64.5, 110.0]],
+                    [(L - 293.54, w, r), (293.54, 2 * w, r)], mu, rotary_speed=1.0)
+    assert np.all(np.diff(a.s) >= 0) and a.surface_torque == pytest.approx(b.surface_torque, rel=1e-9)
+
 
 # ------------------------------------------------------------------------------------------
 # the dynamic model against the reference
