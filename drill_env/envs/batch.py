@@ -67,10 +67,11 @@ class FixedPhysics:
         return Episode(self.physics, options)
 
 
-def step_info(terms: np.ndarray, metrics: np.ndarray) -> dict[str, Any]:
-    """The step ``info`` from the kernel's reward terms and metrics: of one row (1-D arrays: Python
-    numbers) or of a batch (columns ``terms.T``, ``metrics.T``: an array per key). Keys: the
-    reward terms, the metrics (flags as booleans), the aliases (:data:`~drill_env.envs.spec.INFO_ALIASES`)."""
+def step_info(terms: np.ndarray, metrics: np.ndarray) -> tuple[dict[str, Any], Any]:
+    """The step ``info`` and the reward from the kernel's reward terms and metrics: of one row (1-D
+    arrays: Python numbers) or of a batch (columns ``terms.T``, ``metrics.T``: an array per key).
+    Keys: the reward terms, the metrics (flags as booleans), the aliases
+    (:data:`~drill_env.envs.spec.INFO_ALIASES`)."""
     if terms.ndim == 1:
         t, m = terms.tolist(), metrics.tolist()
     else:
@@ -82,7 +83,7 @@ def step_info(terms: np.ndarray, metrics: np.ndarray) -> dict[str, Any]:
     for alias, name in INFO_ALIASES.items():
         v = info[name]
         info[alias] = v.copy() if isinstance(v, np.ndarray) else v
-    return info
+    return info, t[K.R_TOTAL]
 
 
 class EnvBatch:
@@ -125,9 +126,11 @@ class EnvBatch:
         self.state = np.zeros((n, 0))
         self.surf = np.zeros((n, 0))
         self.systems: list[Any] = [None] * n
+        self.noisy = ph.noisy  # the same for every row's physics (one EnvConfig)
         for i in range(n):
             self._install(i, ph)
         self.failed: list[int] | None = None  # the rows whose action failed in a step that stepped others
+        self._args = self._kernel_args()
 
     # ------------------------------------------------------------------ storage
     def _grow(self, ph: StringSetup) -> None:
@@ -147,6 +150,22 @@ class EnvBatch:
             if s is not None:
                 s.state = self.state[i, : self.dims[i, 2]]
                 s.surface = self.surf[i, : self.dims[i, 3]]
+        self._args = self._kernel_args()
+
+    def _kernel_args(self) -> tuple[np.ndarray, ...]:
+        """The arrays of the kernel, in its order (the padded ones change when they grow, a row's
+        system when it changes string): of :func:`~drill_env.envs.kernel.env_step_batch`, or for a
+        batch of one of :func:`~drill_env.envs.kernel.env_step` (row 0's arrays, unpadded)."""
+        if self.num_envs == 1:
+            s = self.systems[0]
+            if s is None:
+                return ()
+            _, _, ss, sf = self.dims[0]
+            return (self.p[0], self.law[0], s.axial_arr, s.torsion_arr, self.state[0, :ss], self.surf[0, :sf], self.acc[0],
+                    self.ctrl[0], self.es[0], self.ep[0], self.act[0], self.obs[0], self.terms[0], self.metrics[0], self.dbuf[0],
+                    self.out)
+        return (self.p, self.law, self.axial, self.torsion, self.dims, self.state, self.surf, self.acc, self.ctrl, self.es,
+                self.ep, self.act, self.obs, self.terms, self.metrics, self.dbuf, self.out, self.codes)
 
     def _install(self, i: int, ph: StringSetup) -> None:
         """Put row ``i`` on the string of ``ph``: its chains and parameters into row ``i``, a new system on views of it."""
@@ -161,6 +180,7 @@ class EnvBatch:
         self.surf[i] = 0.0
         self.systems[i] = ph.new_system(self.state[i, :ss], self.surf[i, :sf], self.acc[i], self.p[i], self.law[i])
         self.physics[i] = ph
+        self._args = self._kernel_args()
 
     # ------------------------------------------------------------------ reset
     def reset_row(self, i: int, options: Mapping[str, Any] | None) -> dict[str, Any]:
@@ -188,52 +208,59 @@ class EnvBatch:
         return infos
 
     # ------------------------------------------------------------------ step
-    def advance(self) -> np.ndarray:
-        """One control interval of every row with the actions in :attr:`act`; the kernel's codes (0
-        running, 1 stopped at a lift-off, -1 a non-finite action: that row was not stepped). The
-        observation noise follows. When some rows fail and others step, the batch is inconsistent:
-        :attr:`failed` names the failed rows and every later call raises ``ResetNeeded`` until a reset."""
+    def advance(self) -> int:
+        """One control interval of every row with the actions in :attr:`act`, the kernel's codes in
+        :attr:`codes` (0 running, 1 stopped at a lift-off, -1 a non-finite action: that row was not
+        stepped); the number of rows that failed. The observation noise follows. When some rows fail
+        and others step, the batch is inconsistent: :attr:`failed` names the failed rows and every
+        later call raises ``ResetNeeded`` until a reset."""
         if self.failed is not None:
             raise ResetNeeded(f"step() was called after a step in which the actions of sub-environments {self.failed} were "
                               f"not finite while the others stepped: the batch is inconsistent, call reset() first")
+        if self.num_envs == 1:
+            return 1 if self.step_one() < 0 else 0
         if self.num_threads == 1:
-            kernel = K.env_step_batch
+            bad = K.env_step_batch(*self._args)
         else:
             import numba
 
             numba.set_num_threads(self.num_threads)
-            kernel = K.env_step_batch_parallel
-        kernel(self.p, self.law, self.axial, self.torsion, self.dims, self.state, self.surf, self.acc, self.ctrl, self.es,
-               self.ep, self.act, self.obs, self.terms, self.metrics, self.dbuf, self.out, self.codes)
-        codes = self.codes
-        if (codes < 0).any():
-            if (codes >= 0).any():
-                self.failed = np.flatnonzero(codes < 0).tolist()
-            return codes
-        if self.physics[0].noisy:  # the same for every row's physics (one EnvConfig)
+            bad = K.env_step_batch_parallel(*self._args)
+        if bad:
+            if bad < self.num_envs:
+                self.failed = np.flatnonzero(self.codes < 0).tolist()
+            return bad
+        if self.noisy:
             for i, ph in enumerate(self.physics):
                 ph.add_noise(self.obs[i], self.rngs[i], self.es[i])
-        return codes
+        return 0
+
+    def step_one(self) -> int:
+        """:meth:`advance` of a batch of one (the single env's every step: its row's kernel on views
+        taken once); the row's code."""
+        code = self.codes[0] = K.env_step(*self._args)
+        if code >= 0 and self.noisy:
+            self.physics[0].add_noise(self._args[11], self.rngs[0], self._args[8])  # obs[0], es[0]
+        return code
 
     def step(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """:meth:`advance`, then the batch's rewards, terminations, truncations (``max_episode_steps``)
         and ``info`` (an array per key); a row whose episode ends is reset in the same step (Gymnasium's
         ``AutoresetMode.SAME_STEP``: ``final_obs``, ``final_info``, the reset's info in ``reset``).
         Raises ``ValueError`` naming the rows whose actions are not finite."""
-        codes = self.advance()
-        if (codes < 0).any():
+        codes = self.codes
+        if self.advance():
             bad = np.flatnonzero(codes < 0).tolist()
             state = ("the batch is now inconsistent: every step is refused until reset()" if self.failed is not None
                      else "no sub-environment was stepped")
             raise ValueError(f"actions of sub-environments {bad} are not finite (NaN or infinite values are not allowed); {state}")
-        rewards = self.terms[:, K.R_TOTAL].copy()
         terminated = codes == 1
         self.elapsed += 1
         if self.max_episode_steps is not None:
             truncated = self.elapsed >= self.max_episode_steps  # as Gymnasium's TimeLimit: both may be set
         else:
             truncated = np.zeros(self.num_envs, bool)
-        infos = step_info(self.terms.T, self.metrics.T)
+        infos, rewards = step_info(self.terms.T, self.metrics.T)
         obs = self.obs.copy()
         done = terminated | truncated
         if done.any():
@@ -265,6 +292,7 @@ class EnvBatch:
     def __getstate__(self):
         d = self.__dict__.copy()
         d.pop("systems")  # views into the storage: rebuilt on it
+        d.pop("_args")
         return d
 
     def __setstate__(self, d):
@@ -276,6 +304,7 @@ class EnvBatch:
             s.p = self.p[i]
             s.law_arr = self.law[i]
             self.systems.append(s)
+        self._args = self._kernel_args()
 
 
 class BatchView:

@@ -8,7 +8,6 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.error import ResetNeeded
 
-from . import kernel as K
 from .batch import BatchView, EnvBatch, FixedPhysics, PhysicsSource, step_info
 from .config import make_env_config
 from .render import Renderer
@@ -293,6 +292,7 @@ class DrillStringEnv(BatchView, gym.Env):
             raise TypeError(f"the options {sorted(kwargs)} go to the physics source, not beside it")
         self.config = source.ecfg
         self.batch = EnvBatch(source, 1)
+        self._row_views()
         ph = self.physics
         self.render_mode = render_mode
         self.observation_space = ph.observation_space()
@@ -302,6 +302,20 @@ class DrillStringEnv(BatchView, gym.Env):
         self._needs_reset: bool | str = True
 
     # ------------------------------------------------------------------ the one row of the batch
+    def _row_views(self) -> None:
+        b = self.batch  # (the rows of these arrays never move: only the string's padded ones grow)
+        self._act, self._obs, self._terms, self._metrics = b.act[0], b.obs[0], b.terms[0], b.metrics[0]
+
+    def __getstate__(self):
+        d = self.__dict__.copy()
+        for k in ("_act", "_obs", "_terms", "_metrics"):
+            d.pop(k, None)  # views of the batch: taken again on it
+        return d
+
+    def __setstate__(self, d):
+        self.__dict__.update(d)
+        self._row_views()
+
     @property
     def system(self) -> DrillSystem:
         return self.batch.systems[0]
@@ -324,7 +338,7 @@ class DrillStringEnv(BatchView, gym.Env):
             self._renderer.record(self.system, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
-        return self.batch.obs[0].copy(), info
+        return self._obs.copy(), info
 
     def step(self, action: np.ndarray | Sequence[float]) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._needs_reset:
@@ -332,8 +346,7 @@ class DrillStringEnv(BatchView, gym.Env):
                 raise ResetNeeded("step() was called after the episode terminated (the bit lifted off with "
                                   "terminate_on_bounce=True): call env.reset() to start a new episode")
             raise ResetNeeded("step() was called before reset(): call env.reset(seed=...) to start an episode")
-        b = self.batch
-        a = b.act[0]
+        a = self._act
         try:
             a[0] = real_entry(action[0])
             a[1] = real_entry(action[1])
@@ -341,17 +354,17 @@ class DrillStringEnv(BatchView, gym.Env):
                 raise IndexError
         except (IndexError, TypeError, ValueError):
             raise ValueError(bad_action_message(action, (2,))) from None
-        code = int(b.advance()[0])
+        code = self.batch.step_one()
         if code < 0:
             raise ValueError(f"action {np.asarray(action).tolist()} is not finite (NaN or infinite values are not allowed)")
-        info = step_info(b.terms[0], b.metrics[0])
+        info, reward = step_info(self._terms, self._metrics)
         if self._renderer is not None:
             self._renderer.record(self.system, self._es)
             if self.render_mode == "human":
                 self._renderer.draw_human()
         if code == 1:
             self._needs_reset = "terminated"  # the run stopped at the lift-off: stepping on would repeat it
-        return b.obs[0].copy(), float(b.terms[0, K.R_TOTAL]), code == 1, False, info
+        return self._obs.copy(), reward, code == 1, False, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:

@@ -1,9 +1,10 @@
 """Numba kernels of the Gymnasium layer: one control interval of one environment (action mapping,
 rate limits, physics, observation, reward terms), and the same for ``N`` environments.
 
-:func:`env_step` (one system), :func:`env_step_batch` (``N`` systems one after the other) and
-:func:`env_step_batch_parallel` (``prange`` over the systems) all call :func:`_env_step_one`, so a batched environment runs exactly the floating-point operations of the
-single ones. Randomness never enters here: noise is drawn by the Python layer from ``np_random``.
+:func:`env_step_batch` (``N`` systems one after the other), :func:`env_step_batch_parallel`
+(``prange`` over the systems) and :func:`env_step` (a batch of one, on its row's arrays) all call
+:func:`_env_step_one` on each row, so every row runs exactly the floating-point operations of the others. Randomness never
+enters here: noise is drawn by the Python layer from ``np_random``.
 """
 
 from __future__ import annotations
@@ -245,21 +246,12 @@ def _observe_one(state, na, nt, acc, es, ep, obs, dbuf, fill):
                 obs[N_SURFACE + k] = old[k]
 
 
-@njit(cache=True)
-def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
-    """One control interval. The physics arrays ``p`` … ``surf`` are those of
-    :func:`drill_env.integrator.run`, ``ctrl`` its scratch set-point ramp and ``out`` its (empty)
-    sample array; ``es`` (``X_*``) the env state, ``ep`` (``E_*``) the env parameters. Returns 0
-    (running), 1 (the run stopped at a lift-off: only with ``p[P_STOP_ON_BOUNCE] = 1``,
-    ``terminate_on_bounce``) or -1 (non-finite action)."""
-    a0 = action[0]
-    a1 = action[1]
-    if not (math.isfinite(a0) and math.isfinite(a1)):
-        return -1
-    a0 = _clip(a0, -1.0, 1.0)
-    a1 = _clip(a1, -1.0, 1.0)
-    na = axial.shape[1]
-    nt = torsion.shape[1]
+@njit(cache=True, inline="always")
+def _setpoints(es, ep, a0, a1):
+    """The set-points of clipped actions ``a0``, ``a1``: the targets (kept in ``es``), the commanded
+    set-points (band and rate limits) and those the drive and the hook get (the commanded ones of
+    ``X_LATENCY`` intervals ago, from the latency ring buffer in ``es``). Returns
+    ``(new_om, new_w, drv_om, drv_w)``; the caller stores them once the interval is simulated."""
     sp_om = es[X_SP_OM]
     sp_w = es[X_SP_W]
     om_lo = max(ep[E_OM_MIN], es[X_NOM_OM] - ep[E_BAND_OM])
@@ -286,27 +278,12 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     else:
         drv_om = new_om
         drv_w = new_w
-    weight = ep[E_WEIGHT]
-    ctrl[0] = es[X_DRV_OM]
-    ctrl[1] = drv_om
-    ctrl[2] = weight - es[X_DRV_W]
-    ctrl[3] = weight - drv_w
-    ig.reset_acc(acc)
-    n = int(ep[E_NSTEPS])
-    taken = ig.run(p, law, axial, torsion, state, surf, n, ctrl, out, 0, acc)
-    stopped = taken < n
-    es[X_SP_OM] = new_om
-    es[X_SP_W] = new_w
-    es[X_DRV_OM] = drv_om
-    es[X_DRV_W] = drv_w
-    es[X_EMA_OM] += ep[E_EMA] * (new_om - es[X_EMA_OM])
-    es[X_STEPS] += 1.0
-    da0 = 0.5 * (a0 - es[X_PREV_A0])
-    da1 = 0.5 * (a1 - es[X_PREV_A1])
-    es[X_PREV_A0] = a0
-    es[X_PREV_A1] = a1
-    _observe_one(state, na, nt, acc, es, ep, obs, dbuf, False)
-    # ---- reward terms ----------------------------------------------------------------------
+    return new_om, new_w, drv_om, drv_w
+
+
+@njit(cache=True, inline="always")
+def _score(p, acc, es, ep, stopped, da0, da1, new_om, new_w, terms, metrics):
+    """The reward terms (their sum in ``terms[R_TOTAL]``) and the metrics of the interval just simulated (``acc``)."""
     steps = acc[ig.A_STEPS]
     nom = es[X_NOM_OM]
     if steps > 0.0:
@@ -354,12 +331,49 @@ def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action
     metrics[M_BACKWARD_ROTATION] = 1.0 if back > 0.0 else 0.0
     metrics[M_OFF_BOTTOM_FRACTION] = off
     metrics[M_BACKWARD_FRACTION] = back
+
+
+@njit(cache=True)
+def _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
+    """One control interval. The physics arrays ``p`` … ``surf`` are those of
+    :func:`drill_env.integrator.run`, ``ctrl`` its scratch set-point ramp and ``out`` its (empty)
+    sample array; ``es`` (``X_*``) the env state, ``ep`` (``E_*``) the env parameters. Returns 0
+    (running), 1 (the run stopped at a lift-off: only with ``p[P_STOP_ON_BOUNCE] = 1``,
+    ``terminate_on_bounce``) or -1 (non-finite action)."""
+    a0 = action[0]
+    a1 = action[1]
+    if not (math.isfinite(a0) and math.isfinite(a1)):
+        return -1
+    a0 = _clip(a0, -1.0, 1.0)
+    a1 = _clip(a1, -1.0, 1.0)
+    new_om, new_w, drv_om, drv_w = _setpoints(es, ep, a0, a1)
+    weight = ep[E_WEIGHT]
+    ctrl[0] = es[X_DRV_OM]
+    ctrl[1] = drv_om
+    ctrl[2] = weight - es[X_DRV_W]
+    ctrl[3] = weight - drv_w
+    ig.reset_acc(acc)
+    n = int(ep[E_NSTEPS])
+    taken = ig.run(p, law, axial, torsion, state, surf, n, ctrl, out, 0, acc)
+    stopped = taken < n
+    es[X_SP_OM] = new_om
+    es[X_SP_W] = new_w
+    es[X_DRV_OM] = drv_om
+    es[X_DRV_W] = drv_w
+    es[X_EMA_OM] += ep[E_EMA] * (new_om - es[X_EMA_OM])
+    es[X_STEPS] += 1.0
+    da0 = 0.5 * (a0 - es[X_PREV_A0])
+    da1 = 0.5 * (a1 - es[X_PREV_A1])
+    es[X_PREV_A0] = a0
+    es[X_PREV_A1] = a1
+    _observe_one(state, axial.shape[1], torsion.shape[1], acc, es, ep, obs, dbuf, False)
+    _score(p, acc, es, ep, stopped, da0, da1, new_om, new_w, terms, metrics)
     return 1 if stopped else 0
 
 
 @njit(cache=True)
 def env_step(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out):
-    """One control interval of one environment (see :func:`_env_step_one`)."""
+    """One control interval of one system on its own arrays (a batch of one: see :func:`_env_step_one`); its code."""
     return _env_step_one(p, law, axial, torsion, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
 
 
@@ -384,12 +398,17 @@ def env_step_batch(p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep,
     padded storage: row ``i`` of ``axial`` / ``torsion`` holds system ``i``'s packed chain flattened
     (``M_ROWS × nodes`` values), of ``state`` / ``surf`` its state and rock surface, and ``dims[i]`` =
     (axial nodes, torsion nodes, state length, surface length) says how much of each row is used. Each
-    system runs the floating-point operations of :func:`env_step` on C-contiguous views of its rows.
+    system runs the floating-point operations of :func:`_env_step_one` on C-contiguous views of its rows.
 
     The batched env's default: it starts no thread pool, so nothing spins next to PyTorch's threads
-    (see :func:`env_step_batch_parallel`)."""
+    (see :func:`env_step_batch_parallel`). Returns the number of rows whose action was not finite (not stepped)."""
+    bad = 0
     for i in range(state.shape[0]):
-        codes[i] = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+        c = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+        codes[i] = c
+        if c < 0:
+            bad += 1
+    return bad
 
 
 @njit(cache=True, parallel=True)
@@ -399,8 +418,13 @@ def env_step_batch_parallel(p, law, axial, torsion, dims, state, surf, acc, ctrl
     ``num_threads`` > 1). The same bits as the serial kernel. Next to a PyTorch learner on a loaded
     machine, numba's and PyTorch's OpenMP threads wait for work by spinning and slow each other down
     several times (benchmarks/bench_sb3.py), so this is opt-in."""
+    bad = 0
     for i in prange(state.shape[0]):
-        codes[i] = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+        c = _env_step_row(i, p, law, axial, torsion, dims, state, surf, acc, ctrl, es, ep, action, obs, terms, metrics, dbuf, out)
+        codes[i] = c
+        if c < 0:
+            bad += 1
+    return bad
 
 
 @njit(cache=True)
