@@ -345,6 +345,19 @@ def _number(text: str, pattern: str) -> float:
     return float(m.group(1))
 
 
+def test_the_paper_string_in_the_chart_s_path_is_the_paper_case_but_for_its_path():
+    # configs/paper_deviated.yaml (the deviated stability map of docs/DEVIATED.md): the paper case
+    # with the torque-and-drag chart's path and friction 0.3, nothing else changed
+    from drill_env.config import load_config
+    from drill_env.torque_drag import CHART_STATIONS
+
+    root = Path(__file__).resolve().parents[1]
+    cfg = load_config(root / "configs" / "paper_deviated.yaml")
+    assert cfg.wellbore.stations == tuple(tuple(x) for x in CHART_STATIONS)
+    assert cfg.wellbore.friction_static == cfg.wellbore.friction_kinetic == 0.3
+    assert cfg.replace(wellbore=None) == load_config(root / "configs" / "paper.yaml")
+
+
 def test_the_catalogue_has_the_four_kinds_of_deviated_well():
     from drill_env.config import load_config
     from drill_env.wellbore import path_summary
