@@ -72,8 +72,8 @@ class TrainedPolicy:
     epsilon: float = 1e-8
     clip_obs: float = 10.0
     config: dict[str, Any] = field(default_factory=dict)
-    # positions of the model's observation entries in the env's observation, when the model was
-    # trained on an older layout (drill-env 0.1 had no off-bottom entry); None: the same layout
+    # positions of the model's observation entries in the env's observation when the model reads
+    # fewer entries than the env has (spec.OBS_ADDED: the release that added each); None: the same layout
     obs_index: np.ndarray | None = None
     #: observations the network sees at once (``frame_stack`` of the training run; 1: the current one)
     frame_stack: int = 1

@@ -63,7 +63,7 @@ class DerivedConstants:
     """Derived numbers of one configuration (SI units).
 
     Item access with the names of docs/MODEL.md (``c["W_fs"]``, ``c["lambda"]``,
-    ``c["impedance_pipe"]``) and :meth:`as_dict` give the dictionary view of earlier versions.
+    ``c["impedance_pipe"]``) and :meth:`as_dict` give a dictionary view by those names.
     """
 
     A_p: float  # drill-pipe cross-section [m^2]
@@ -115,7 +115,7 @@ class DerivedConstants:
         return self._KEYS
 
     def as_dict(self) -> dict[str, float]:
-        """The dictionary of earlier versions (docs/MODEL.md names)."""
+        """The constants by their docs/MODEL.md names."""
         return {k: self[k] for k in self._KEYS}
 
     @classmethod
