@@ -14,8 +14,6 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from .simulate import SimulationResult
-
 
 def _figure(nrows: int, ncols: int, size):
     from matplotlib.figure import Figure
@@ -25,8 +23,10 @@ def _figure(nrows: int, ncols: int, size):
     return fig, axes
 
 
-def plot_run(res: SimulationResult, path: str | Path | None = None, t_from: float | None = None) -> Figure:
-    """Bit speed, bit axial velocity and depth of cut: time traces (left) and spectrograms (right)."""
+def plot_run(res: Any, path: str | Path | None = None, t_from: float | None = None) -> Figure:
+    """Bit speed, bit axial velocity and depth of cut: time traces (left) and spectrograms (right).
+    ``res``: a :class:`drill_env.simulate.SimulationResult` (its ``series``, ``meta``, ``bounced``
+    and ``end_time``)."""
     s = res.series
     t = s["t"]
     if t.size < 4:

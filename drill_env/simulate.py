@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import integrator as ig
+from . import soft_string
 from ._cli import HelpFormatter, figure_problem, output_file_problem, print_error, user_errors
 from .config import ConfigError, DrillConfig, load_config
 from .metrics import WINDOW_S, series_metrics
@@ -221,15 +222,9 @@ def _operation(cfg: DrillConfig, off_bottom: bool, block_speed: float | None, fr
 
 
 def soft_string_reference(cfg: DrillConfig, op: dict):
-    """The soft-string torque and drag (:func:`drill_env.torque_drag.torque_drag`) of an operation
+    """The soft-string torque and drag (:func:`drill_env.soft_string.reference`) of an operation
     of :func:`_operation`: the steady hook load and surface torque a torque-and-drag chart shows."""
-    from .torque_drag import torque_drag
-
-    L = cfg.string.length
-    stations = cfg.wellbore.stations if cfg.wellbore is not None else ((0.0, 0.0, 0.0), (L, 0.0, 0.0))
-    mu = cfg.wellbore.friction_kinetic if cfg.wellbore is not None else 0.0
-    secs = [(x.length, cfg.material.rho * x.area * cfg.g_eff, x.r_outer) for x in cfg.string.sections]
-    return torque_drag(stations, secs, mu, axial_speed=op["block_speed"] or 0.0, rotary_speed=op["omega"])
+    return soft_string.reference(cfg, axial_speed=op["block_speed"] or 0.0, rotary_speed=op["omega"])
 
 
 #: the longest run [s] and the most samples a run may hold (each sample: every channel as float64)

@@ -32,13 +32,13 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 from . import integrator as ig
+from . import soft_string
 from .config import MAX_ELEMENTS, ConfigError, DrillConfig, _format_error, make_config, reject_bool
 from .constants import derived_constants, wear_flat_threshold
 from .fem import build_model, natural_frequencies, steady_state
 from .metrics import dominant_frequency
 from .system import DrillSystem
 from .units import rpm_to_rad
-from .torque_drag import torque_drag
 from .wellbore import path_summary
 
 __all__ = [
@@ -372,12 +372,11 @@ def well_context(cfg: DrillConfig, f1_hz: float | None = None) -> dict[str, floa
 def well_plan_context(cfg: DrillConfig) -> dict[str, float]:
     """The well-plan entries of the well context: the path's largest inclination [rad]
     (:func:`drill_env.wellbore.path_summary`) and the soft-string surface torque of the string
-    rotating off bottom with the kinetic wall friction [N m] (:func:`drill_env.torque_drag.torque_drag`,
+    rotating off bottom with the kinetic wall friction [N m] (:func:`drill_env.soft_string.reference`,
     independent of the rotary speed). Both are 0 for a vertical well (``wellbore`` absent)."""
     if cfg.wellbore is None:
         return {"well_max_inclination": 0.0, "well_off_bottom_torque": 0.0}
-    secs = [(x.length, cfg.material.rho * x.area * cfg.g_eff, x.r_outer) for x in cfg.string.sections]
-    rot = torque_drag(cfg.wellbore.stations, secs, cfg.wellbore.friction_kinetic, rotary_speed=1.0)
+    rot = soft_string.reference(cfg, rotary_speed=1.0)
     return {"well_max_inclination": math.radians(path_summary(cfg.wellbore.stations)["max_inclination_deg"]),
             "well_off_bottom_torque": rot.surface_torque}
 

@@ -14,7 +14,7 @@ import pytest
 from drill_env import integrator as ig
 from drill_env.config import ConfigError, default_config, make_config
 from drill_env.system import DrillSystem
-from drill_env.torque_drag import torque_drag
+from drill_env.soft_string import torque_drag
 from drill_env.wellbore import min_curvature
 
 DATA = Path(__file__).parent / "data"
