@@ -51,8 +51,11 @@ def main(argv: list[str] | None = None) -> int:
     soft-string reference) and, with ``--plot``, its figure."""
     import argparse
 
-    p = argparse.ArgumentParser(prog="python -m drill_env.torque_drag", description=main.__doc__.splitlines()[0])
-    p.add_argument("--plot", default=None, help="write the chart to this image")
+    p = argparse.ArgumentParser(prog="python -m drill_env.torque_drag",
+                                description="The torque-and-drag chart of the paper string in a build-and-hold path: the "
+                                            "dynamic model's surface hook loads and torques (runs from rest) against the "
+                                            "soft-string reference, for friction factors 0.1-0.4.")
+    p.add_argument("--plot", default=None, metavar="PATH", help="write the chart to this image")
     args = p.parse_args(argv)
     c = chart()
     print("| μ | operation | simulated hook load [kN] | reference [kN] | simulated surface torque [N m] | reference [N m] |")
