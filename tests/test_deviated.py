@@ -422,23 +422,23 @@ def test_the_torque_and_drag_chart_matches_the_reference(tmp_path):
 # the generator's trajectories
 # ------------------------------------------------------------------------------------------
 def test_the_generator_draws_vertical_wells_by_default_and_the_same_ones():
-    from drill_env import wells as W
+    from drill_env import wells
 
-    assert W.DEFAULT_RANGES["deviated_share"] == 0.0
-    a = W._draw_string(np.random.default_rng(3), W.check_ranges({}))
-    b = W._draw_string(np.random.default_rng(3), W.check_ranges({"deviated_share": 0.0, "kickoff_m": (500.0, 600.0)}))
+    assert wells.DEFAULT_RANGES["deviated_share"] == 0.0
+    a = wells._draw_string(np.random.default_rng(3), wells.check_ranges({}))
+    b = wells._draw_string(np.random.default_rng(3), wells.check_ranges({"deviated_share": 0.0, "kickoff_m": (500.0, 600.0)}))
     assert a[0] == b[0] and a[0].wellbore is None and not a[1]["deviated"]
 
 
 def test_the_generator_draws_trajectories_within_its_ranges():
-    from drill_env import wells as W
+    from drill_env import wells
     from drill_env.wellbore import path_summary
 
-    r = W.check_ranges({"deviated_share": 1.0, "kickoff_m": (300.0, 900.0), "inclination_deg": (30.0, 90.0),
+    r = wells.check_ranges({"deviated_share": 1.0, "kickoff_m": (300.0, 900.0), "inclination_deg": (30.0, 90.0),
                         "build_rate_deg_per_30m": (2.0, 3.0), "wall_friction": (0.2, 0.3)})
     rng = np.random.default_rng(0)
     for _ in range(30):
-        cfg, desc = W._draw_string(rng, r)
+        cfg, desc = wells._draw_string(rng, r)
         st = np.asarray(cfg.wellbore.stations)
         assert desc["deviated"] and st[-1, 0] == pytest.approx(cfg.string.length)
         assert 300.0 <= desc["kickoff_m"] <= 900.0 and 0.2 <= desc["wall_friction"] <= 0.3
@@ -446,13 +446,13 @@ def test_the_generator_draws_trajectories_within_its_ranges():
         assert ps["max_inclination_deg"] <= 90.0 + 1e-9
         assert ps["max_dogleg_deg_per_30m"] == pytest.approx(np.clip(ps["max_dogleg_deg_per_30m"], 2.0, 3.0))
     # a share between 0 and 1: that share of the draws, within the binomial spread
-    r = W.check_ranges({"deviated_share": 0.3})
+    r = wells.check_ranges({"deviated_share": 0.3})
     rng = np.random.default_rng(1)
-    n = sum(W._draw_string(rng, r)[1]["deviated"] for _ in range(300))
+    n = sum(wells._draw_string(rng, r)[1]["deviated"] for _ in range(300))
     assert 60 <= n <= 120
     # edge ranges: a kick-off at the rig, no build
     for extra in ({"kickoff_m": (0.0, 0.0)}, {"inclination_deg": (0.0, 0.0)}):
-        cfg, _ = W._draw_string(np.random.default_rng(2), W.check_ranges({"deviated_share": 1.0, **extra}))
+        cfg, _ = wells._draw_string(np.random.default_rng(2), wells.check_ranges({"deviated_share": 1.0, **extra}))
         assert cfg.wellbore.stations[0] == (0.0, 0.0, 0.0)
 
 
@@ -463,10 +463,10 @@ def test_the_generator_draws_trajectories_within_its_ranges():
     ({"wall_friction": (0.2, 1.2)}, r"wall_friction.*<= 1"),
 ])
 def test_bad_trajectory_ranges_are_refused(ranges, msg):
-    from drill_env import wells as W
+    from drill_env import wells
 
     with pytest.raises(ConfigError, match=msg):
-        W.check_ranges(ranges)
+        wells.check_ranges(ranges)
 
 
 def test_the_wall_projection_is_coulomb_friction_at_the_end_of_step_velocity():

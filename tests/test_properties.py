@@ -21,7 +21,7 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import drill_env  # noqa: E402,F401  (registration)
-from drill_env import wells as W  # noqa: E402
+from drill_env import wells  # noqa: E402
 from drill_env.config import ConfigError, default_config, make_config  # noqa: E402
 from drill_env.envs.config import EnvConfig, make_env_config  # noqa: E402
 from drill_env.envs.wells_env import WELLS_OPTIONS, check_wells_env_kwargs  # noqa: E402
@@ -192,8 +192,8 @@ def _pair(lo, hi):
     return st.one_of(st.tuples(value(lo, hi), value(lo, hi)).map(list), st.tuples(numbers(lo, hi), numbers(lo, hi)).map(sorted), odd)
 
 
-RANGE_VALUES = {k: _pair(lo, hi) for k, (lo, hi, _, _) in W.RANGE_LIMITS.items()}
-RANGE_VALUES.update({"pipes": st.one_of(st.lists(st.sampled_from(list(W.PIPES) + ["7 5/8"]), max_size=3), odd),
+RANGE_VALUES = {k: _pair(lo, hi) for k, (lo, hi, _, _) in wells.RANGE_LIMITS.items()}
+RANGE_VALUES.update({"pipes": st.one_of(st.lists(st.sampled_from(list(wells.PIPES) + ["7 5/8"]), max_size=3), odd),
                      "mud_probability": value(0.0, 1.0), "high_weight_share": value(0.0, 1.0),
                      "operating_point_attempts": value(1, 10), "horizon_s": value(1.0, 200.0),
                      "element_length": value(1.0, 100.0), "no_such_range": st.integers()})
@@ -206,11 +206,11 @@ RANGE_FIELDS = sorted(RANGE_VALUES) + ["pipe"]
 @given(well_ranges)
 def test_generator_ranges_property(ranges):
     try:
-        r = W.check_ranges(ranges)
+        r = wells.check_ranges(ranges)
     except ConfigError as exc:
         assert names_a_field(str(exc), RANGE_FIELDS) or "well-generator range(s)" in str(exc), str(exc)
         return
-    assert set(r) == set(W.DEFAULT_RANGES)
+    assert set(r) == set(wells.DEFAULT_RANGES)
 
 
 WELLS_VALUES = {"well_ranges": st.one_of(well_ranges, odd), "physics_cache": value(1, 10), "well_pool": st.one_of(
@@ -255,19 +255,19 @@ def test_generator_draws_are_bounded(ranges):
     ranges.setdefault("depth_m", (1000.0, 2000.0))
     t0 = time.perf_counter()
     try:
-        W.check_ranges(ranges)
+        wells.check_ranges(ranges)
     except ConfigError:
         return
-    old = W.MAX_DRAWS
-    W.MAX_DRAWS = 3
+    old = wells.MAX_DRAWS
+    wells.MAX_DRAWS = 3
     try:
-        w = W.draw_well(np.random.default_rng(0), **ranges)
+        w = wells.draw_well(np.random.default_rng(0), **ranges)
     except ConfigError as exc:
         assert "well-generator ranges" in str(exc)
     else:
-        assert math.isfinite(w.rpm) and math.isfinite(w.wob_kn) and math.isfinite(w.perturbation) and w.regime in W.REGIMES
+        assert math.isfinite(w.rpm) and math.isfinite(w.wob_kn) and math.isfinite(w.perturbation) and w.regime in wells.REGIMES
     finally:
-        W.MAX_DRAWS = old
+        wells.MAX_DRAWS = old
     assert time.perf_counter() - t0 < 120.0
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import drill_env  # noqa: F401  (registration)
-from drill_env import wells as W
+from drill_env import wells
 from drill_env.config import ConfigError, load_config, make_config
 from drill_env.envs.config import check_scenario_value
 from drill_env.envs.wells_env import check_wells_env_kwargs, load_pool, save_pool
@@ -46,9 +46,9 @@ def _one_line_error(capsys, code: int) -> str:
 ])
 def test_generator_ranges_are_checked_and_name_the_range(ranges, field):
     with pytest.raises(ConfigError, match=field):
-        W.check_ranges(ranges)
+        wells.check_ranges(ranges)
     with pytest.raises(ConfigError, match=field):
-        W.draw_well(np.random.default_rng(0), **ranges)
+        wells.draw_well(np.random.default_rng(0), **ranges)
 
 
 def test_make_pool_refuses_bad_ranges_in_one_line(tmp_path, capsys):
@@ -62,9 +62,9 @@ def test_make_pool_refuses_bad_ranges_in_one_line(tmp_path, capsys):
 
 
 def test_default_ranges_validate_to_themselves():
-    assert W.check_ranges({}) == dict(W.DEFAULT_RANGES)
+    assert wells.check_ranges({}) == dict(wells.DEFAULT_RANGES)
     # JSON lists and whole numbers are the same ranges (the pool cache key is the given ranges)
-    assert W.check_ranges({"depth_m": [1000, 3000]})["depth_m"] == (1000.0, 3000.0)
+    assert wells.check_ranges({"depth_m": [1000, 3000]})["depth_m"] == (1000.0, 3000.0)
 
 
 # ------------------------------------------------------------------ 2. the generator's loop is bounded
@@ -72,18 +72,18 @@ def test_default_ranges_validate_to_themselves():
 def test_generator_ranges_that_looped_forever_are_refused_at_once(ranges):
     t0 = time.perf_counter()
     with pytest.raises(ConfigError):
-        W.draw_well(np.random.default_rng(0), **ranges)
+        wells.draw_well(np.random.default_rng(0), **ranges)
     with pytest.raises(ConfigError):
         gym.make(WELLS, well_ranges=ranges)
     assert time.perf_counter() - t0 < 5.0
 
 
 def test_draw_well_gives_up_after_a_bounded_number_of_draws(monkeypatch):
-    monkeypatch.setattr(W, "MAX_DRAWS", 2)
+    monkeypatch.setattr(wells, "MAX_DRAWS", 2)
     t0 = time.perf_counter()
     # valid ranges under which nothing sticks: a one-second horizon
     with pytest.raises(ConfigError, match=r"no well with torsional stick-slip in 2 draws .*horizon_s = 1 s"):
-        W.draw_well(np.random.default_rng(0), horizon_s=1.0, depth_m=(1000.0, 1200.0), operating_point_attempts=1)
+        wells.draw_well(np.random.default_rng(0), horizon_s=1.0, depth_m=(1000.0, 1200.0), operating_point_attempts=1)
     assert time.perf_counter() - t0 < 20.0
 
 
@@ -263,7 +263,7 @@ def test_wells_control_dt_is_checked_against_the_generators_steps():
 def test_pool_wells_are_checked_against_control_dt(tmp_path):
     cfg = make_config(**{"numerics.dt": 0.003})
     path = tmp_path / "pool.json"
-    save_pool(path, [W.Well(cfg, 60.0, 15.0, 0.5, "first_mode", {})])
+    save_pool(path, [wells.Well(cfg, 60.0, 15.0, 0.5, "first_mode", {})])
     with pytest.raises(ConfigError, match=r"control_dt = 0.01 s is not a whole multiple of the step dt = 0.003 s of well 0"):
         check_wells_env_kwargs({"well_pool": str(path)})
     check_wells_env_kwargs({"well_pool": str(path), "control_dt": 0.03})
@@ -306,7 +306,7 @@ def test_physically_impossible_configurations_are_refused(over, msg):
 
 def test_a_pool_well_of_an_unknown_regime_is_refused(tmp_path):
     path = tmp_path / "pool.json"
-    save_pool(path, [W.Well(make_config(), 60.0, 15.0, 0.5, "first_mode", {})])
+    save_pool(path, [wells.Well(make_config(), 60.0, 15.0, 0.5, "first_mode", {})])
     doc = json.loads(path.read_text())
     for key, value, msg in (("regime", "martian", "wells.0.regime"), ("rpm", -60.0, "wells.0.rpm"), ("perturbation", math.inf, "wells.0.perturbation")):
         bad = json.loads(json.dumps(doc))
