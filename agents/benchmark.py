@@ -27,6 +27,8 @@ group                     env                     options
 ``telemetry``             DrillString-v0          paper string, ``telemetry_delay = 2.0`` s
 ``mistuned_long``         DrillString-v0          paper string; controllers tuned for it 30 % longer
 ``mistuned_short``        DrillString-v0          paper string; controllers tuned for it 30 % shorter
+``deviated``              DrillStringWells-v0     ``well_ranges = {"deviated_share": 1.0}``: every well
+                                                  build-and-hold with string-wall friction
 ========================  ======================  =====================================================
 
 The mistuned strings scale every section's length (and its element count) by 1.3 or 0.7
@@ -122,6 +124,8 @@ _GROUPS = [
     ("telemetry", "DrillString-v0", {"telemetry_delay": 2.0}, None, None, "paper string, 2 s delay of the downhole entries"),
     ("mistuned_long", "DrillString-v0", {}, None, 1.3, "paper string; controllers tuned for a string 30 % longer"),
     ("mistuned_short", "DrillString-v0", {}, None, 0.7, "paper string; controllers tuned for a string 30 % shorter"),
+    ("deviated", "DrillStringWells-v0", {"well_ranges": {"deviated_share": 1.0}}, None, None,
+     "generated build-and-hold wells: kick-off, build, tangent to the bit, string-wall friction"),
 ]
 GROUP_NAMES = tuple(g[0] for g in _GROUPS)
 STANDARD: dict[str, Group] = {

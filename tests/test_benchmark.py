@@ -374,3 +374,19 @@ def test_pooled_seeds_hand_made():
     assert B.stability(pooled)["top"]  # pooled rows are left out of the resampled top-k (they repeat their members)
     with pytest.raises(ValueError, match="--pool v: s2 not in group g1"):
         B.pool_policies(groups, "v", ["s0", "s2"])
+
+
+def test_the_deviated_group_draws_deviated_wells():
+    # every well of the group is build-and-hold (the generator's deviated_share = 1), with its wall friction
+    import gymnasium as gym
+
+    from drill_env import wells
+
+    g = B.STANDARD["deviated"]
+    assert g.env_id == "DrillStringWells-v0" and g.env_kwargs["well_ranges"]["deviated_share"] == 1.0
+    r = wells.check_ranges(g.env_kwargs["well_ranges"])
+    for seed in range(20):  # the generator's string draw (the operating point search comes after)
+        cfg, _ = wells._draw_string(np.random.default_rng(seed), r)
+        assert cfg.wellbore is not None and cfg.wellbore.friction_kinetic > 0
+    env = gym.make(g.env_id, **g.env_kwargs)  # the env takes the group's options
+    env.close()
