@@ -362,3 +362,21 @@ def test_make_pool_refuses_bad_input(argv, msg, capsys, tmp_path, monkeypatch):
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 2 and msg in capsys.readouterr().err
+
+
+def test_wells_options_are_one_typed_model():
+    from drill_env.envs.config import WELLS_OPTIONS, WellsOptions, make_wells_options, split_wells_kwargs
+
+    assert WELLS_OPTIONS == tuple(WellsOptions.model_fields)
+    assert make_wells_options() == WellsOptions()  # the defaults live in the model only
+    with pytest.raises(drill_env.ConfigError, match=r"start_phases = 65 must be an integer \(valid: 1 <= start_phases <= 64\)"):
+        make_wells_options(start_phases=65)
+    with pytest.raises(drill_env.ConfigError, match="unknown configuration key 'pool_size'"):
+        make_wells_options(pool_size=3)
+    opts, rest = split_wells_kwargs({"well_pool": 3, "well_ranges": {"depth_m": [1000, 2000]}, "control_dt": 0.02})
+    assert (opts.well_pool, opts.well_ranges, rest) == (3, {"depth_m": (1000, 2000)}, {"control_dt": 0.02})
+    # the single env and its batch are built from the same source type, one row and N rows of one core
+    env = gym.make(WELLS, well_pool=2, max_episode_steps=5).unwrapped
+    venv = gym.make_vec(WELLS, num_envs=2, vectorization_mode="vector_entry_point", well_pool=2)
+    assert type(env.source) is type(venv.source) and env.batch.num_envs == 1 and venv.batch.num_envs == 2
+    assert env.source.options == venv.source.options == make_wells_options(well_pool=2)
