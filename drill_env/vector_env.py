@@ -29,7 +29,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from .envs.batch import BatchView, EnvBatch, FixedPhysics, PhysicsSource
-from .envs.config import make_env_config, split_wells_kwargs
+from .envs.config import make_env_config
 from .envs.core import StringSetup
 from .envs.drill_string import bad_action_message
 
@@ -184,6 +184,5 @@ class DrillStringWellsVectorEnv(DrillStringVectorEnv):
         from .envs.wells_env import WellSource
 
         check_batch_args(num_envs, max_episode_steps, render_mode, num_threads)
-        opts, kw = split_wells_kwargs(kwargs)
-        source = WellSource(make_env_config(**kw), opts, keep_at_least=2 * int(num_envs))
+        source = WellSource.from_kwargs(kwargs, keep_at_least=2 * int(num_envs))
         super().__init__(num_envs, max_episode_steps, render_mode, num_threads, source=source)

@@ -253,6 +253,13 @@ class WellSource:
         self.physics_cache = size
         self._cache: OrderedDict[str, StringSetup] = OrderedDict()
 
+    @classmethod
+    def from_kwargs(cls, kwargs: Mapping[str, Any], keep_at_least: int = 0) -> WellSource:
+        """The source of ``DrillStringWells-v0``'s keywords: the env's options (:class:`EnvConfig`) and
+        the wells options (:class:`~drill_env.envs.config.WellsOptions`), each validated."""
+        opts, kw = split_wells_kwargs(kwargs)
+        return cls(make_env_config(**kw), opts, keep_at_least)
+
     def physics_for(self, cfg: DrillConfig | None) -> StringSetup:
         """The physics of configuration ``cfg`` (None: the paper string) with the env's options,
         from the LRU cache (``physics_cache`` wells, at least the pool)."""
@@ -425,8 +432,7 @@ class DrillStringWellsEnv(DrillStringEnv):
     def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
         """``kwargs``: the options of :class:`~drill_env.envs.config.EnvConfig` and of
         :class:`~drill_env.envs.config.WellsOptions`."""
-        opts, kw = split_wells_kwargs(kwargs)
-        super().__init__(render_mode=render_mode, source=WellSource(make_env_config(**kw), opts))
+        super().__init__(render_mode=render_mode, source=WellSource.from_kwargs(kwargs))
 
     # ------------------------------------------------------------------ physics per well
     @property
