@@ -73,7 +73,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .bit_rock import AXIAL_STICK, BOUNCE, backward_detected, is_stuck, solve_bit, surface_ahead, sweep_surface
+from .bit_rock import AXIAL_STICK, BOUNCE, L_BLADES, backward_detected, is_stuck, solve_bit, surface_ahead, sweep_surface
 
 # ---- parameter vector p ------------------------------------------------------------------
 P_DT = 0  # integration step [s]
@@ -437,7 +437,7 @@ def _bit(law, surf, dphi, blade, u_b, phi_b, v_free, w_free, dt_m, dt_i, stuck, 
     """The bit over one step: depth of cut at the start of the step, ``d = n [U − s(Φ mod 2π/n)]``
     (O(1) look-up of the rock surface ahead of the blades), then the law at the velocity level
     (:func:`drill_env.bit_rock.solve_bit`). Returns ``(d, V, Ω, W, T, regime)``."""
-    d = law[0] * (u_b - surface_ahead(surf, dphi, blade, phi_b))
+    d = law[L_BLADES] * (u_b - surface_ahead(surf, dphi, blade, phi_b))
     V, Om, W, T, _wf, regime = solve_bit(law, v_free, w_free, dt_m, dt_i, d, stuck, backward)
     return d, V, Om, W, T, regime
 
@@ -578,7 +578,7 @@ def run(p, law, axial, torsion, state, surf, n_steps, ctrl, out, out_every, acc)
     rr = axial[M_RADIUS]
     e_wall = 0.0
     v_block = 0.0
-    nb = law[0]
+    nb = law[L_BLADES]
     blade = 2.0 * math.pi / nb
     ib = na - 1  # bit node, axial
     jb = nt - 1  # bit node, torsion
