@@ -27,8 +27,8 @@ group                     env                     options
 ``telemetry``             DrillString-v0          paper string, ``telemetry_delay = 2.0`` s
 ``mistuned_long``         DrillString-v0          paper string; controllers tuned for it 30 % longer
 ``mistuned_short``        DrillString-v0          paper string; controllers tuned for it 30 % shorter
-``deviated``              DrillStringWells-v0     ``well_ranges = {"deviated_share": 1.0}``: every well
-                                                  build-and-hold with string-wall friction
+``deviated``              DrillStringWells-v0     ``well_pool = configs/pools/deviated_20.json``: 20
+                                                  generated build-and-hold wells with string-wall friction
 ========================  ======================  =====================================================
 
 The mistuned strings scale every section's length (and its element count) by 1.3 or 0.7
@@ -113,6 +113,11 @@ def _repo_path(rel: str) -> str:
     return str(p) if p.exists() else rel
 
 
+#: the deviated group's wells: ``python -m drill_env.make_pool 20 --seed 29000 --ranges '{"deviated_share": 1.0}'
+#: --out configs/pools/deviated_20.json`` (a deviated draw searches long for an operating point that sticks:
+#: about 30 s a well, so the group reads them from the file instead of drawing at every reset)
+DEVIATED_POOL = "configs/pools/deviated_20.json"
+
 _GROUPS = [
     ("paper", "DrillString-v0", {}, None, None, "the paper string (Germay et al. 2009), its scenario ranges"),
     ("wells", "DrillStringWells-v0", {}, None, None, "in-distribution wells: a new well per episode from the generator's ranges"),
@@ -124,8 +129,8 @@ _GROUPS = [
     ("telemetry", "DrillString-v0", {"telemetry_delay": 2.0}, None, None, "paper string, 2 s delay of the downhole entries"),
     ("mistuned_long", "DrillString-v0", {}, None, 1.3, "paper string; controllers tuned for a string 30 % longer"),
     ("mistuned_short", "DrillString-v0", {}, None, 0.7, "paper string; controllers tuned for a string 30 % shorter"),
-    ("deviated", "DrillStringWells-v0", {"well_ranges": {"deviated_share": 1.0}}, None, None,
-     "generated build-and-hold wells: kick-off, build, tangent to the bit, string-wall friction"),
+    ("deviated", "DrillStringWells-v0", {"well_pool": _repo_path(DEVIATED_POOL)}, None, None,
+     "20 generated build-and-hold wells (kick-off, build, tangent to the bit, string-wall friction), a reset picks one"),
 ]
 GROUP_NAMES = tuple(g[0] for g in _GROUPS)
 STANDARD: dict[str, Group] = {

@@ -376,17 +376,16 @@ def test_pooled_seeds_hand_made():
         B.pool_policies(groups, "v", ["s0", "s2"])
 
 
-def test_the_deviated_group_draws_deviated_wells():
-    # every well of the group is build-and-hold (the generator's deviated_share = 1), with its wall friction
+def test_the_deviated_group_runs_the_shipped_pool_of_deviated_wells():
+    # the group's pool file: 20 build-and-hold wells drawn by the generator (deviated_share = 1), each with wall friction
     import gymnasium as gym
 
-    from drill_env import wells
+    from drill_env.envs.wells_env import load_pool
 
     g = B.STANDARD["deviated"]
-    assert g.env_id == "DrillStringWells-v0" and g.env_kwargs["well_ranges"]["deviated_share"] == 1.0
-    r = wells.check_ranges(g.env_kwargs["well_ranges"])
-    for seed in range(20):  # the generator's string draw (the operating point search comes after)
-        cfg, _ = wells._draw_string(np.random.default_rng(seed), r)
-        assert cfg.wellbore is not None and cfg.wellbore.friction_kinetic > 0
+    assert g.env_id == "DrillStringWells-v0" and Path(g.env_kwargs["well_pool"]) == ROOT / B.DEVIATED_POOL
+    pool = load_pool(g.env_kwargs["well_pool"])
+    assert len(pool) == 20
+    assert all(w.config.wellbore is not None and w.config.wellbore.friction_kinetic > 0 for w in pool)
     env = gym.make(g.env_id, **g.env_kwargs)  # the env takes the group's options
     env.close()
