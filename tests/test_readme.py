@@ -15,6 +15,8 @@ def test_ci_runs_the_readme_test_command():
     install, test = commands()[:2]
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert test in ci, f"{test!r} is not a line of .ci/run"
+    # the README's command leaves the slow tests out, and CI runs them after it
+    assert '-m "not slow"' in test and ci.index(test) < ci.index(test.replace('-m "not slow"', "-m slow"))
     assert "torch==2.13.0" in install and "pip install -e" in install
     assert any("pip install" in line and "torch==2.13.0" in line for line in ci)
     # CI installs torch before the project, as the README does
