@@ -5,7 +5,9 @@ rev/min). The defaults are the paper case (Germay, Denoël & Detournay 2009, sec
 ``configs/paper.yaml`` restates. A configuration is loaded from YAML with :func:`load_config`,
 built from Python with :func:`make_config` (nested overrides as keyword dictionaries or dotted
 paths), and is immutable once built. Every value is checked when it is built: a non-physical value
-raises :class:`ConfigError` naming the field, the value and the valid range.
+raises :class:`ConfigError` naming the field, the value and the valid range. The step alone is
+checked against the mesh's stability limit where the mesh is built (:func:`drill_env.fem.time_step`):
+validation builds no finite-element model.
 """
 
 from __future__ import annotations
@@ -23,10 +25,9 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
-# the stability check runs on every configuration built; fem and constants import this module for
-# types only, so the dependency goes one way (config -> fem -> constants)
+# validation does not build the finite-element model: the step's stability check and its cost bound
+# run where the mesh is built (drill_env.fem.time_step), so fem imports this module, not the reverse
 from .constants import wear_flat_threshold
-from .fem import critical_time_step
 
 __all__ = [
     "ConfigError",
@@ -280,9 +281,11 @@ class NumericsConfig(_Frozen):
 
     ``dt`` is a step in seconds or ``"auto"``: the largest stable step (``stability_safety`` × the
     critical step) of the form ``AUTO_DT_INTERVAL / k`` (k = 1, 2, ...; AUTO_DT_INTERVAL = 0.01 s,
-    the default control and sample interval). It is resolved when the whole configuration is
-    validated, so ``cfg.numerics.dt`` is always a float, and :meth:`DrillConfig.to_dict` writes the
-    resolved step.
+    the default control and sample interval). Validation checks its form and range only; the step
+    is resolved and checked against the stability limit and the cost bound where the mesh is built
+    (:func:`drill_env.fem.time_step`, called by ``DrillSystem``, the envs, ``simulate`` and the
+    sweeps), so ``cfg.numerics.dt`` is a float or ``"auto"``, and :meth:`DrillConfig.to_dict` writes
+    it as given (``auto``; a system's ``cfg`` and ``dt`` hold the resolved step).
     """
 
     dt: float | str = Field(2e-3, description=f"integration step [s] (0 < dt <= {MAX_DT:g}), or 'auto'")
@@ -418,12 +421,12 @@ class DrillConfig(_Frozen):
     @model_validator(mode="after")
     def _physics(self) -> DrillConfig:
         """The checks across fields, in this order: the string in the hole and its mesh, the
-        weights, the well path, the time step."""
+        weights, the well path. The time step is checked where the mesh is built
+        (:func:`drill_env.fem.time_step`): validation builds no model."""
         self._check_string()
         self._check_weights()
         if self.wellbore is not None:
             self._check_wellbore()
-        self._check_step()
         return self
 
     def _check_string(self) -> None:
@@ -496,29 +499,6 @@ class DrillConfig(_Frozen):
                 "with a wellbore)"
             )
 
-    def _check_step(self) -> None:
-        """``numerics.dt: auto`` resolved, the step within the explicit integrator's stability limit
-        (computed from the assembled mesh) and its cost bounded."""
-        dt_crit = critical_time_step(self)
-        limit = self.numerics.stability_safety * dt_crit
-        if self.numerics.dt == "auto":
-            object.__setattr__(self, "numerics", self.numerics.model_copy(update={"dt": auto_time_step(limit)}))
-        if self.numerics.dt > limit:
-            raise ValueError(
-                f"numerics.dt = {self.numerics.dt:g} s is above the explicit integrator's stability "
-                f"limit for this mesh ({self.numerics.stability_safety:g} × critical step "
-                f"{dt_crit:.4g} s; valid range: 0 < dt <= {limit:.4g} s); refine dt or coarsen the mesh"
-            )
-        n_el = sum(x.elements for x in self.string.sections) if self.model == "fe" else 2
-        rate = n_el / self.numerics.dt
-        if rate > MAX_STEP_RATE:
-            raise ValueError(
-                f"numerics.dt = {self.numerics.dt:.4g} s on {n_el} elements (string.sections) costs {rate:.3g} element-steps "
-                f"per simulated second, about {rate / STEP_RATE_PER_CPU_S:.3g} CPU s per simulated second "
-                f"(valid range: elements / dt <= {MAX_STEP_RATE:g}); coarsen the mesh (a finer one also needs a smaller "
-                f"step) or take a larger dt"
-            )
-
     # ---- derived quantities -------------------------------------------------------------
     @property
     def g_eff(self) -> float:
@@ -547,7 +527,7 @@ class DrillConfig(_Frozen):
 
 def auto_time_step(limit: float, interval: float = AUTO_DT_INTERVAL) -> float:
     """``interval / k`` with the smallest whole ``k >= 1`` that does not exceed ``limit`` [s]
-    (``numerics.dt: auto``; ``limit`` = stability_safety × critical step)."""
+    (``numerics.dt: auto``; ``limit`` = stability_safety × critical step, :func:`drill_env.fem.time_step`)."""
     if limit >= interval:  # also an infinite limit (no wave to resolve)
         return float(interval)
     k = max(1, math.ceil(interval / limit))

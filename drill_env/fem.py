@@ -19,9 +19,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.linalg import eigh, eigh_tridiagonal
 
+from .config import MAX_STEP_RATE, STEP_RATE_PER_CPU_S, ConfigError, auto_time_step
 from .constants import DerivedConstants, derived_constants, wear_flat_threshold, wear_flat_torque
 
-if TYPE_CHECKING:  # types only: the configuration imports this module (its stability check), not the reverse
+if TYPE_CHECKING:
     from .config import DrillConfig
 
 __all__ = [
@@ -32,6 +33,8 @@ __all__ = [
     "build_model",
     "assemble_matrices",
     "critical_time_step",
+    "time_step",
+    "with_time_step",
     "natural_frequencies",
     "steady_state",
     "SteadyState",
@@ -113,8 +116,11 @@ def _fe_chain(mesh: Mesh, modulus: float, rho: float, S: np.ndarray, alpha: floa
     return Chain(mass=mass, k=k, c=beta * k, drag=alpha * mass, force=mass * g)
 
 
-def build_model(cfg: DrillConfig, kind: str | None = None) -> DrillModel:
-    """Assemble the finite-element (``"fe"``) or lumped (``"lumped"``) model of a configuration."""
+def build_model(cfg: DrillConfig, kind: str | None = None, contact: bool = True) -> DrillModel:
+    """Assemble the finite-element (``"fe"``) or lumped (``"lumped"``) model of a configuration.
+
+    ``contact=False`` leaves out a deviated well's soft-string rows (and the axial share of the
+    weight they give): the chains' masses and stiffnesses, all the critical step needs."""
     kind = kind or cfg.model
     m, d = cfg.material, cfg.damping
     top_inertia = cfg.top.inertia if cfg.top.mode == "top_drive" else 0.0
@@ -122,7 +128,7 @@ def build_model(cfg: DrillConfig, kind: str | None = None) -> DrillModel:
         mesh = build_mesh(cfg)
         ax = _fe_chain(mesh, m.E, m.rho, mesh.area, d.alpha_axial, d.beta_axial, cfg.g_eff)
         to = _fe_chain(mesh, m.G, m.rho, mesh.polar, d.alpha_torsional, d.beta_torsional, 0.0)
-        if cfg.wellbore is None:
+        if cfg.wellbore is None or not contact:
             return DrillModel(cfg, "fe", ax, to, mesh.x, mesh.x, cfg.string_weight, top_inertia)
         # a deviated well: the axial chain carries the axial share of each node's buoyed weight, the
         # rest presses the string on the wall (drill_env.wellbore.contact_rows)
@@ -237,7 +243,7 @@ def critical_time_step(cfg: DrillConfig, kind: str | None = None) -> float:
     with Rayleigh damping ``c = α + β ω²`` at the highest frequency ``ω`` (symplectic Euler with
     lagged damping). The cutting stiffness ``n a ζ ε``, applied explicitly at the bit, is included
     in the axial system."""
-    model = build_model(cfg, kind)
+    model = build_model(cfg, kind, contact=False)
     fixed = cfg.top.mode == "imposed"
     k_cut = cfg.bit.blades * cfg.bit.radius * cfg.rock.zeta * cfg.rock.epsilon
     out = math.inf
@@ -257,6 +263,44 @@ def critical_time_step(cfg: DrillConfig, kind: str | None = None) -> float:
             step = 4.0 / (c + math.sqrt(c * c + 4 * w * w)) if math.isfinite(c) else 0.0
         out = min(out, step)
     return out
+
+
+def time_step(cfg: DrillConfig) -> float:
+    """The integration step of a configuration [s]: ``numerics.dt``, or for ``"auto"`` the largest
+    ``AUTO_DT_INTERVAL / k`` within the stability limit (:func:`drill_env.config.auto_time_step`),
+    checked here, where the mesh is built (the configuration's validation does not build it): a
+    step above ``stability_safety`` × :func:`critical_time_step` or a cost ``elements / dt`` above
+    ``MAX_STEP_RATE`` raises :class:`ConfigError` naming ``numerics.dt``, its value and its range."""
+    nu = cfg.numerics
+    dt_crit = critical_time_step(cfg)
+    limit = nu.stability_safety * dt_crit
+    dt = auto_time_step(limit) if nu.dt == "auto" else nu.dt
+    if dt > limit:
+        raise ConfigError(
+            f"invalid drill-env configuration: numerics.dt = {dt:g} s is above the explicit integrator's stability "
+            f"limit for this mesh ({nu.stability_safety:g} × critical step {dt_crit:.4g} s; valid range: "
+            f"0 < dt <= {limit:.4g} s); refine dt or coarsen the mesh"
+        )
+    n_el = sum(x.elements for x in cfg.string.sections) if cfg.model == "fe" else 2
+    rate = n_el / dt
+    if rate > MAX_STEP_RATE:
+        raise ConfigError(
+            f"invalid drill-env configuration: numerics.dt = {dt:.4g} s on {n_el} elements (string.sections) costs "
+            f"{rate:.3g} element-steps per simulated second, about {rate / STEP_RATE_PER_CPU_S:.3g} CPU s per simulated "
+            f"second (valid range: elements / dt <= {MAX_STEP_RATE:g}); coarsen the mesh (a finer one also needs a "
+            f"smaller step) or take a larger dt"
+        )
+    return dt
+
+
+def with_time_step(cfg: DrillConfig) -> DrillConfig:
+    """``cfg`` with ``numerics.dt`` = :func:`time_step` (checked; ``"auto"`` resolved for ``cfg`` as it
+    is). A run pins the step of the configuration it was given before it applies its own overrides
+    (the env's rig and model, a sweep's axes, ``simulate``'s options), so they keep that step."""
+    dt = time_step(cfg)
+    if dt == cfg.numerics.dt:
+        return cfg
+    return cfg.model_copy(update={"numerics": cfg.numerics.model_copy(update={"dt": dt})})
 
 
 # ---------------------------------------------------------------------------------------------

@@ -39,6 +39,7 @@ from . import integrator as ig
 from . import soft_string
 from ._cli import HelpFormatter, figure_problem, output_file_problem, print_error, user_errors
 from .config import ConfigError, DrillConfig, load_config
+from .fem import with_time_step
 from .metrics import WINDOW_S, series_metrics
 from .system import DrillSystem
 from .units import rad_to_rpm, rpm_to_rad
@@ -236,6 +237,10 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
            backward_rotation=None):
     """Validate every input of :func:`simulate` and build the system (cheap; nothing is simulated)."""
     cfg = config if isinstance(config, DrillConfig) else load_config(config)
+    try:  # the configuration's own step (dt: auto resolved for it as given), which the options below keep
+        cfg = with_time_step(cfg)
+    except ConfigError as exc:
+        raise ConfigError(f"{config}: {exc}" if isinstance(config, (str, Path)) else str(exc)) from None
     overrides = {}
     if wob_kn is not None:
         overrides["operation.wob_kn"] = float(wob_kn)
@@ -263,7 +268,7 @@ def _setup(config, wob_kn, rpm, duration, dt, sample_dt, model, perturbation, tr
             f"two samples (valid range: dt <= sample_dt <= duration / 2 = {duration / 2:g} s)"
         )
     sys_ = DrillSystem(cfg, track_energy=track_energy)
-    dt = sys_.dt
+    cfg, dt = sys_.cfg, sys_.dt
     every = int(round(sample_dt / dt))
     if every < 1 or abs(every * dt - sample_dt) > 1e-9 * max(sample_dt, 1.0):
         raise ConfigError(

@@ -16,7 +16,7 @@ from . import integrator as ig
 from .bit_rock import BitRockLaw
 from .config import DrillConfig
 from .constants import DerivedConstants
-from .fem import DrillModel, SteadyState, build_model, derived_constants, steady_state
+from .fem import DrillModel, SteadyState, build_model, derived_constants, steady_state, with_time_step
 from .units import rad_to_rpm, rpm_to_rad
 
 __all__ = ["DrillSystem", "first_torsional_mode", "rpm_to_rad", "rad_to_rpm"]
@@ -53,21 +53,25 @@ class DrillSystem:
     Parameters
     ----------
     cfg: validated configuration (:func:`drill_env.config.load_config`).
-    model: ``"fe"`` or ``"lumped"`` (default: ``cfg.model``).
-    dt: integration step [s] (default ``cfg.numerics.dt``; validated against the stability limit).
+    model: ``"fe"`` or ``"lumped"`` (default: ``cfg.model``; another model keeps ``cfg``'s step).
+    dt: integration step [s] (default ``cfg.numerics.dt``, ``"auto"`` resolved).
     track_energy: accumulate the energy-balance terms (small extra cost per step).
+
+    The step is checked here, where the mesh is built (:func:`drill_env.fem.time_step`): one above the
+    explicit integrator's stability limit, or too costly, raises :class:`drill_env.ConfigError`.
+    :attr:`cfg` holds the resolved step (a float) and :attr:`dt` is it.
     """
 
     def __init__(self, cfg: DrillConfig, model: str | None = None, dt: float | None = None, track_energy: bool = False) -> None:
         if dt is not None and dt != cfg.numerics.dt:
             cfg = cfg.replace(numerics={"dt": float(dt)})
         if model is not None and model != cfg.model:
-            cfg = cfg.replace(model=model)
-        self.cfg = cfg
+            cfg = with_time_step(cfg).replace(model=model)
+        self.cfg = cfg = with_time_step(cfg)
         self.model = build_model(cfg)
         self.law = BitRockLaw.from_config(cfg)
         self.constants: DerivedConstants = derived_constants(cfg)
-        self.dt = cfg.numerics.dt
+        self.dt: float = cfg.numerics.dt
         ax, to = self.model.axial, self.model.torsion
         self.na, self.nt = ax.nodes, to.nodes
         top = cfg.top

@@ -35,7 +35,7 @@ from . import integrator as ig
 from . import soft_string
 from .config import MAX_ELEMENTS, ConfigError, DrillConfig, _format_error, make_config, reject_bool
 from .constants import derived_constants, wear_flat_threshold
-from .fem import build_model, natural_frequencies, steady_state
+from .fem import build_model, natural_frequencies, steady_state, time_step, with_time_step
 from .metrics import dominant_frequency
 from .system import DrillSystem
 from .units import rpm_to_rad
@@ -420,7 +420,7 @@ def describe_config(cfg: DrillConfig) -> dict[str, Any]:
         "beta_axial": float(cfg.damping.beta_axial),
         "mud_density": float(cfg.operation.mud_density),
         "elements": [int(x.elements) for x in secs],
-        "dt": float(cfg.numerics.dt),
+        "dt": time_step(cfg),
         "f1_hz": float(f[0]),
         "f2_hz": float(f[1]) if f.size > 1 else math.nan,
         "zeta_p": float(c.zeta_p),
@@ -444,7 +444,7 @@ def well_summary(cfg: DrillConfig, rpm: float | None = None, wob_kn: float | Non
     return {
         "length_m": float(cfg.string.length),
         "elements": int(sum(s.elements for s in cfg.string.sections)),
-        "dt": float(cfg.numerics.dt),
+        "dt": time_step(cfg),
         "f1_hz": float(f[0]),
         "f2_hz": float(f[1]),
         "rpm": float(rpm),
@@ -606,7 +606,7 @@ def _draw_string(rng: np.random.Generator, r: dict[str, Any]) -> tuple[DrillConf
     if wellbore is not None:
         data["wellbore"] = wellbore
     try:
-        cfg = make_config(data)
+        cfg = with_time_step(make_config(data))  # a drawn well keeps the step resolved for its mesh
     except ConfigError as exc:
         raise ConfigError(f"the well-generator ranges drew a well whose configuration is invalid (narrow the ranges): {exc}") from None
     desc = {
@@ -699,7 +699,7 @@ def find_operating_point(cfg: DrillConfig, rng: np.random.Generator, high_weight
     replaced by the top drive with the stiff PI loop): a :class:`Well`, or None if none of
     ``operating_point_attempts`` points sticks."""
     r = _check_ranges(ranges)
-    cfg = cfg.replace(top={"mode": "top_drive", "kp": None, "ki": None})
+    cfg = with_time_step(cfg).replace(top={"mode": "top_drive", "kp": None, "ki": None})  # the well's step
     desc = {"length_m": float(cfg.string.length)}
     return _operating_point(rng, cfg, desc, high_weight, r, {})
 

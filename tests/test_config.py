@@ -6,7 +6,8 @@ from pathlib import Path
 import pytest
 
 from drill_env.config import ConfigError, load_config, make_config
-from drill_env.fem import derived_constants
+from drill_env.fem import derived_constants, time_step
+from drill_env.system import DrillSystem
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,7 +66,6 @@ BAD = [
     ({"string.sections.0.elements": 0}, "string.sections.0.elements", ">= 1"),
     ({"bit.blades": 0}, "bit.blades", ">= 1"),
     ({"operation.wob_kn": 7.0}, "operation.wob_kn", "wob_kn > 7.776"),
-    ({"numerics.dt": 4e-3}, "numerics.dt", "dt <= 0.00335"),
     ({"material.E": 0.0}, "material.E", "> 0"),
     ({"rock.mu": -0.1}, "rock.mu", ">= 0"),
     ({"operation.mud_density": 9000.0}, "mud_density", "mud_density < 8000"),
@@ -83,6 +83,16 @@ def test_invalid_values_name_field_value_and_range(paper, override, field, valid
     assert valid in msg, msg
     value = list(override.values())[0]
     assert str(value) in msg or f"{value:g}" in msg, msg
+
+
+def test_an_unstable_step_names_field_value_and_range_where_the_mesh_is_built(paper):
+    # validation accepts the step (it builds no model); the system, which builds the mesh, refuses it
+    cfg = paper.replace(**{"numerics.dt": 4e-3})
+    for build in (lambda: DrillSystem(cfg), lambda: time_step(cfg), lambda: DrillSystem(paper, dt=4e-3)):
+        with pytest.raises(ConfigError) as ei:
+            build()
+        msg = str(ei.value)
+        assert "numerics.dt" in msg and "dt <= 0.00335" in msg and "0.004" in msg, msg
 
 
 def test_unknown_keys_are_rejected(paper, tmp_path):

@@ -113,10 +113,15 @@ def _check_config(over: dict) -> None:
     except ConfigError as exc:
         assert names_a_field(str(exc), CONFIG_FIELDS), str(exc)
         return
+    # the step is checked where the mesh is built: a refusal names the field too
+    try:
+        s = DrillSystem(cfg)
+    except ConfigError as exc:
+        assert names_a_field(str(exc), CONFIG_FIELDS), str(exc)
+        return
     # accepted: a bounded cost, and a short run of it gives finite numbers
-    n = sum(s.elements for s in cfg.string.sections) if cfg.model == "fe" else 2
-    assert n / cfg.numerics.dt <= 5e7
-    s = DrillSystem(cfg)
+    n = sum(x.elements for x in cfg.string.sections) if cfg.model == "fe" else 2
+    assert n / s.dt <= 5e7 and s.cfg.numerics.dt == s.dt
     steady = s.reset_steady(cfg.operation.wob_kn * 1e3, rpm_to_rad(cfg.operation.rpm), 0.1)
     s.advance(int(round(0.05 / s.dt)) or 1, rpm_to_rad(cfg.operation.rpm), steady.hook_load)
     assert np.isfinite(s.state).all() and math.isfinite(cfg.string_weight)

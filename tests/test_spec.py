@@ -175,11 +175,12 @@ def _runtime_imports(path: Path) -> set[str]:
 
 
 def test_config_and_fem_depend_one_way():
-    assert ".config" not in _runtime_imports(ROOT / "fem.py")
+    # validation builds no model: the step is checked where the mesh is built (fem.time_step), so fem
+    # imports the configuration (ConfigError, the cost bound) and the configuration never imports fem
+    assert ".config" in _runtime_imports(ROOT / "fem.py")
     assert ".config" not in _runtime_imports(ROOT / "constants.py")
-    assert ".fem" in _runtime_imports(ROOT / "config.py")  # the stability check, at module level
     cfg_src = (ROOT / "config.py").read_text()
-    assert "from .fem import" not in cfg_src.split("class SectionConfig")[1]  # no local import left
+    assert ".fem" not in _runtime_imports(ROOT / "config.py") and "from .fem import" not in cfg_src  # nor a local import
 
 
 # ------------------------------------------------------------------ units

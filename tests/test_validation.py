@@ -15,10 +15,11 @@ import numpy as np
 import pytest
 
 import drill_env  # noqa: F401  (registration)
-from drill_env import wells
-from drill_env.config import ConfigError, load_config, make_config
+from drill_env import fem, wells
+from drill_env.config import ConfigError, DrillConfig, load_config, make_config
 from drill_env.envs.config import check_scenario_value
 from drill_env.envs.wells_env import check_wells_env_kwargs, load_pool, save_pool
+from drill_env.system import DrillSystem
 
 LUMPED = "DrillStringLumped-v0"
 WELLS = "DrillStringWells-v0"
@@ -91,10 +92,45 @@ def test_draw_well_gives_up_after_a_bounded_number_of_draws(monkeypatch):
 def test_a_mesh_too_fine_is_refused_with_its_cost():
     with pytest.raises(ConfigError, match=r"string\.sections: 12000 elements in all .*at most 4000"):
         make_config(**{"string.sections.0.element_length": 0.1, "string.sections.1.element_length": 0.1, "numerics.dt": "auto"})
+    # the cost needs the step, resolved and bounded where the mesh is built (the system, fem.time_step)
+    fine = make_config(**{"string.sections.0.element_length": 0.5, "string.sections.1.element_length": 0.5, "numerics.dt": "auto"})
     with pytest.raises(ConfigError, match=r"numerics\.dt = .* costs .* element-steps per simulated second, about .* CPU s"):
-        make_config(**{"string.sections.0.element_length": 0.5, "string.sections.1.element_length": 0.5, "numerics.dt": "auto"})
+        DrillSystem(fine)
     with pytest.raises(ConfigError, match=r"elements / dt <= 5e\+07"):
-        make_config(**{"numerics.dt": 1e-6})
+        DrillSystem(make_config(**{"numerics.dt": 1e-6}))
+
+
+def test_validation_builds_no_model(monkeypatch):
+    # the configuration is checked without the finite-element model: with every builder of fem refusing
+    # to run, valid configurations (dt: auto, element lengths, a deviated well, files) still validate
+    def refuse(*args, **kwargs):
+        raise AssertionError("validation built the finite-element model")
+
+    for name in ("build_mesh", "build_model", "critical_time_step", "time_step", "with_time_step", "assemble_matrices"):
+        monkeypatch.setattr(fem, name, refuse)
+    cfg = make_config(**{"string.sections.0.element_length": 10.0, "numerics.dt": "auto"})
+    assert cfg.numerics.dt == "auto" and cfg.string.sections[0].elements == 100
+    assert DrillConfig().numerics.dt == 2e-3
+    assert load_config("configs/paper.yaml") == make_config()
+    assert load_config("configs/wells/w1_1000m_4in.yaml").numerics.dt == "auto"
+    assert load_config("configs/paper_deviated.yaml").wellbore is not None
+    assert load_config("configs/wells/d1_build_hold_3000m.yaml", **{"numerics.dt": 1e-6}).numerics.dt == 1e-6
+    assert cfg.replace(rock={"epsilon": 5e9}).rock.epsilon == 5e9  # an unstable rock: refused by the system, not here
+    with pytest.raises(AssertionError, match="built the finite-element model"):
+        DrillSystem(cfg)  # the system does build it (and checks the step)
+
+
+def test_dt_auto_dumps_as_auto_and_reloads_to_the_same_step(tmp_path):
+    cfg = load_config("configs/wells/w1_1000m_4in.yaml")
+    assert cfg.to_dict()["numerics"]["dt"] == "auto"
+    p = tmp_path / "dump.yaml"
+    p.write_text(cfg.to_yaml())
+    again = load_config(p)
+    assert again == cfg and fem.time_step(again) == DrillSystem(cfg).dt == 0.0025
+    # a system's configuration holds the resolved step, and its dump reloads to the same system
+    s = DrillSystem(cfg)
+    assert s.cfg.numerics.dt == 0.0025 and s.cfg.to_dict()["numerics"]["dt"] == 0.0025
+    assert DrillSystem(make_config(s.cfg.to_dict())).dt == s.dt
 
 
 def test_simulate_refuses_a_costly_config_at_once(tmp_path, capsys):
@@ -288,7 +324,7 @@ def test_dt_auto_of_a_file_is_resolved_for_the_model_simulated(tmp_path):
     for eid, model in (("DrillString-v0", "fe"), (LUMPED, "lumped")):
         got = gym.make(eid, config=str(p)).unwrapped.physics.cfg.numerics.dt
         top = {"mode": "top_drive", "inertia": 2900.0, "torque_limit": 60e3, "kp": None, "ki": None}
-        assert got == make_config(model=model, top=top, numerics={"dt": "auto"}).numerics.dt
+        assert got == fem.time_step(make_config(model=model, top=top, numerics={"dt": "auto"}))
 
 
 # ------------------------------------------------------------------ 9. physically impossible values
@@ -413,5 +449,6 @@ def test_simulate_says_the_index_of_a_short_run_was_not_measured(tmp_path, capsy
 def test_a_damping_that_overflows_the_stability_limit_is_refused(over):
     # the critical step (-c + sqrt(c^2 + 4 w^2)) / w^2 was nan for c^2 beyond float range and counted as
     # no limit: beta_torsional = 1e300 ran forever (the blades swept an astronomic angle), beta_axial = 1e300 gave NaN
+    cfg = make_config(**over)  # the step is checked where the mesh is built
     with pytest.raises(ConfigError, match="above the explicit integrator's stability limit"):
-        make_config(**over)
+        DrillSystem(cfg)

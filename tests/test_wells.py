@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from drill_env.config import AUTO_DT_INTERVAL, ConfigError, auto_time_step, load_config, make_config
-from drill_env.fem import build_model, critical_time_step, steady_state
+from drill_env.fem import build_model, critical_time_step, steady_state, time_step
 from drill_env.system import DrillSystem
 from drill_env.units import rpm_to_rad
 from drill_env.wells import (BITS_FOR_COLLAR, COLLARS, COLLARS_FOR_PIPE, PIPES, REGIMES, RUNAWAY_ROP_RATIO, RUNAWAY_SPEED_RATIO,
@@ -28,7 +28,7 @@ def _section(**kw):
 
 
 def _stable(cfg) -> bool:
-    return cfg.numerics.dt <= cfg.numerics.stability_safety * critical_time_step(cfg)
+    return time_step(cfg) <= cfg.numerics.stability_safety * critical_time_step(cfg)
 
 
 # ---------------------------------------------------------------- element_length and dt: auto
@@ -73,14 +73,16 @@ def test_dt_auto_is_the_largest_stable_divisor(length):
     cfg = make_config({"string": {"sections": [_section(length=length - 200.0, element_length=20.0),
                                                _section(name="bha", length=200.0, r_outer=0.0762, r_inner=0.0286, element_length=10.0)]},
                        "numerics": {"dt": "auto"}})
-    dt = cfg.numerics.dt
-    assert isinstance(dt, float) and cfg.to_dict()["numerics"]["dt"] == dt
+    # resolved where the mesh is built (the configuration and its dump keep "auto"); the system holds it
+    dt = time_step(cfg)
+    assert cfg.numerics.dt == "auto" and cfg.to_dict()["numerics"]["dt"] == "auto"
+    assert isinstance(dt, float) and DrillSystem(cfg).dt == dt and DrillSystem(cfg).cfg.to_dict()["numerics"]["dt"] == dt
     k = round(AUTO_DT_INTERVAL / dt)
     assert abs(k * dt - AUTO_DT_INTERVAL) < 1e-12 and k >= 1
     assert _stable(cfg)
     if k > 1:
         with pytest.raises(ConfigError, match="stability"):
-            cfg.replace(numerics={"dt": AUTO_DT_INTERVAL / (k - 1)})
+            DrillSystem(cfg.replace(numerics={"dt": AUTO_DT_INTERVAL / (k - 1)}))
     # a run at the resolved step stays finite
     s = DrillSystem(cfg)
     s.reset_steady(15e3, rpm_to_rad(60.0), 0.01)
@@ -119,7 +121,7 @@ def test_catalogue_well(path):
     assert "API Spec 5DP" in text and "API Spec 7-1" in text
     cfg = load_config(path)
     assert _stable(cfg)
-    assert abs(round(AUTO_DT_INTERVAL / cfg.numerics.dt) * cfg.numerics.dt - AUTO_DT_INTERVAL) < 1e-12
+    assert abs(round(AUTO_DT_INTERVAL / time_step(cfg)) * time_step(cfg) - AUTO_DT_INTERVAL) < 1e-12
     f1 = _header_number(text, r"f1 = ([0-9.]+) Hz")
     assert torsional_frequencies(cfg, 1)[0] == pytest.approx(f1, abs=6e-5)
     op = cfg.operation
@@ -147,7 +149,7 @@ def _check_well(w, simulate_stick: bool) -> None:
     assert 100.0 <= cfg.string.sections[-1].length <= 300.0
     assert w.regime in REGIMES
     assert _stable(cfg)
-    assert abs(round(AUTO_DT_INTERVAL / cfg.numerics.dt) * cfg.numerics.dt - AUTO_DT_INTERVAL) < 1e-12
+    assert abs(round(AUTO_DT_INTERVAL / time_step(cfg)) * time_step(cfg) - AUTO_DT_INTERVAL) < 1e-12
     st = steady_state(build_model(cfg), w.wob_kn * 1e3, rpm_to_rad(w.rpm))
     assert st.depth_of_cut > 0 and st.tob > 0 and st.hook_load > 0
     assert d["first_stick_s"] is not None and d["first_stick_s"] <= 150.0 + 1e-9 and d["stuck_fraction"] > 0

@@ -10,6 +10,7 @@ import pytest
 
 import drill_env
 from drill_env.config import load_config
+from drill_env.fem import with_time_step
 from drill_env.envs import kernel as K
 from drill_env.envs import spec
 from drill_env.wells import describe_config
@@ -85,7 +86,7 @@ def test_pinned_config_is_the_well_simulated():
     obs, info = env.reset(seed=1)
     u = env.unwrapped
     # the file's string, bit, rock, mesh and step; the env's rig options replace its `top`
-    assert u.physics.cfg == load_config(W1).replace(top={"mode": "top_drive"})
+    assert u.physics.cfg == with_time_step(load_config(W1)).replace(top={"mode": "top_drive"})  # dt: auto resolved
     assert info["well"]["length_m"] == 1000.0 and info["well"]["source"] == "pinned"
     assert obs[19] == pytest.approx(1.0) and obs[23] == pytest.approx(0.10795 / 0.1, rel=1e-6)
     ph = u.physics

@@ -13,7 +13,8 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import integrator as ig
-from ..config import ConfigError, DrillConfig, default_config, load_config, read_yaml
+from ..config import ConfigError, DrillConfig, default_config, load_config
+from ..fem import time_step, with_time_step
 from ..system import DrillSystem
 from ..units import RPM
 from ..wells import describe_config, well_context
@@ -37,25 +38,22 @@ WARM_CACHE_SIZE = 80
 
 def physics_config(ecfg: EnvConfig) -> DrillConfig:
     """The configuration the env simulates: ``ecfg.config`` (the paper case by default, or a YAML file)
-    with the env's model, rig, top drive and ending on a bounce; ``ecfg.dt`` overrides the step (a
-    file's ``dt: auto`` is resolved again for the model simulated)."""
+    with the env's model, rig, top drive and ending on a bounce, its step resolved and checked
+    (:func:`drill_env.fem.with_time_step`). ``ecfg.dt`` overrides the step; otherwise the env keeps the
+    step of the configuration it is given (``dt: auto`` resolved for it as given), except that a
+    file's ``dt: auto`` is resolved for the model simulated when the env's model is another."""
     base = ecfg.config
-    auto = False  # a YAML file's numerics.dt: auto (resolved for the file's model)
-    if base is None:
-        base = default_config()
-    elif not isinstance(base, DrillConfig):
-        raw = read_yaml(base)
-        auto = isinstance(raw, dict) and str((raw.get("numerics") or {}).get("dt", "")).strip().lower() == "auto"
-        base = load_config(base)
+    from_file = base is not None and not isinstance(base, DrillConfig)
+    base = default_config() if base is None else load_config(base) if from_file else base
     top: dict[str, Any] = {"mode": ecfg.rig, "inertia": ecfg.top_drive_inertia, "torque_limit": ecfg.torque_limit,
                            "kp": ecfg.stiff_kp, "ki": ecfg.stiff_ki}
     over: dict[str, Any] = {"model": ecfg.model, "top": top, "numerics.on_bounce": "stop" if ecfg.terminate_on_bounce else "continue"}
     if ecfg.dt is not None:
         over["numerics.dt"] = ecfg.dt
-    elif auto and base.model != ecfg.model:
-        over["numerics.dt"] = "auto"  # resolved again, for the model simulated
+    elif not (from_file and base.model != ecfg.model):
+        over["numerics.dt"] = time_step(base)  # the given configuration's step (a file's for the model it states)
     try:
-        return base.replace(**over)
+        return with_time_step(base.replace(**over))
     except ConfigError as exc:
         raise ConfigError(f"invalid DrillString environment option (physics): {exc}") from None
 
@@ -203,7 +201,7 @@ class StringSetup:
     def check_rock(self, epsilon_mpa: float) -> None:
         """Raise :class:`ConfigError` if a rock of intrinsic specific energy ``epsilon_mpa`` is too
         stiff for the integration step (the cutting stiffness enters the stability limit)."""
-        self.cfg.replace(rock={"epsilon": float(epsilon_mpa) * 1e6})
+        time_step(self.cfg.replace(rock={"epsilon": float(epsilon_mpa) * 1e6}))
 
     def check_options(self, options: Mapping[str, Any] | None) -> dict[str, Any]:
         """Validated ``reset`` options: known keys, numbers inside the same limits as the scenario

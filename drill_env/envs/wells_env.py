@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .. import wells as W
 from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
+from ..fem import time_step, with_time_step
 from . import spec
 from .batch import Episode
 from .config import MAX_POOL, WELLS_OPTIONS, EnvConfig, WellsOptions, make_env_config, split_wells_kwargs
@@ -32,18 +33,23 @@ POOL_SOURCES = ("wells.py", "config.py", "fem.py", "system.py", "constants.py", 
 
 
 def as_well_config(value: Any, what: str) -> DrillConfig:
-    """A :class:`DrillConfig` from a configuration, a YAML path or a :class:`drill_env.wells.Well`."""
+    """A :class:`DrillConfig` from a configuration, a YAML path or a :class:`drill_env.wells.Well`, its
+    step resolved for it and checked (:func:`drill_env.fem.with_time_step`; the operating-point search
+    replaces its rig and keeps that step)."""
     if isinstance(value, W.Well):
-        return value.config
-    if isinstance(value, DrillConfig):
-        return value
-    if isinstance(value, (str, Path)):
+        cfg = value.config
+    elif isinstance(value, DrillConfig):
+        cfg = value
+    elif isinstance(value, (str, Path)):
         if not Path(value).is_file():
             raise ConfigError(f"{what} = {str(value)!r}: no such YAML file")
-        return load_config(value)
-    raise ConfigError(f"{what} must be a YAML path, a DrillConfig or a drill_env.wells.Well, got {type(value).__name__}")
-
-
+        cfg = load_config(value)
+    else:
+        raise ConfigError(f"{what} must be a YAML path, a DrillConfig or a drill_env.wells.Well, got {type(value).__name__}")
+    try:
+        return with_time_step(cfg)
+    except ConfigError as exc:
+        raise ConfigError(f"{what}: {exc}") from None
 
 
 def pool_cache_dir() -> Path:
@@ -121,7 +127,7 @@ def load_pool(path: str | Path) -> list[W.Well]:
     wells = []
     for i, w in enumerate(pool.wells):
         try:
-            cfg = make_config(w.config)
+            cfg = with_time_step(make_config(w.config))
         except ConfigError as exc:
             raise ConfigError(f"well_pool = {str(path)!r}: wells.{i}.config: {exc}") from None
         wells.append(W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, dict(w.description)))
@@ -153,14 +159,14 @@ def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[W.Well], what: str) -> No
     option is stable on it) and its nominal rig speed lies inside ``rpm_limits``."""
     cdt = ecfg.control_dt
     for i, w in enumerate(wells):
-        dt = ecfg.dt if ecfg.dt is not None else float(w.config.numerics.dt)
+        dt = ecfg.dt if ecfg.dt is not None else time_step(w.config)
         k = round(cdt / dt)
         if k < 1 or abs(k * dt - cdt) > 1e-9 * cdt:
             raise ConfigError(f"control_dt = {cdt!r} s is not a whole multiple of the step dt = {dt:g} s of well {i} of "
                               f"{what} (valid: k × {dt:g} s, k >= 1)")
         if ecfg.dt is not None:
             try:
-                w.config.replace(numerics={"dt": ecfg.dt})
+                time_step(w.config.replace(numerics={"dt": ecfg.dt}))
             except ConfigError as exc:
                 raise ConfigError(f"dt = {ecfg.dt!r} s is not stable on well {i} of {what}: {exc}") from None
         lo, hi = ecfg.rpm_limits

@@ -6,9 +6,10 @@ import argparse
 import sys
 
 from .._cli import HelpFormatter, figure_problem, output_file_problem, print_error, user_errors
-from ..config import ConfigError, load_config
+from ..config import ConfigError
+from ..fem import with_time_step
 from .cells import METRICS, stick_slip_indicator
-from .core import DEFAULT_DURATION, sweep
+from .core import DEFAULT_DURATION, base_config, sweep
 from .grid import FORMAT_HELP, Axis, SweepError, make_axis, parse_param, swept_axes
 from .registry import ENTRY_POINT_GROUP, available_controllers
 from .store import checkpoint_path
@@ -107,9 +108,9 @@ def main(argv: list[str] | None = None) -> int:
         print(msg, file=sys.stderr)
 
     try:
-        base = load_config(args.config)
+        base = base_config(args.config)
         if args.model is not None:
-            base = base.replace(model=args.model)
+            base = with_time_step(base.replace(model=args.model))
         axes: list[Axis] = []
         if args.wob is not None:
             axes.append(make_axis("wob", args.wob, base))

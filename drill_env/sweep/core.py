@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from .._cli import output_file_problem
 from ..config import ConfigError, DrillConfig, load_config
+from ..fem import with_time_step
 from .cells import T_FROM_FRACTION, blank_record
 from .grid import AXIS_ALIASES, Axis, SweepError, make_axis, settings_axes
 from .registry import ControllerSpec, Runner, get_controller, resolve_runner, target_name
@@ -137,9 +138,21 @@ def _axes(axes: Mapping[str, Any] | Sequence[Axis] | None, base: DrillConfig) ->
     return axis_list
 
 
+def base_config(config: DrillConfig | str | Path | None) -> DrillConfig:
+    """The base configuration of a sweep (a YAML path, None: the paper case) with its step resolved for
+    it as given and checked (:func:`drill_env.fem.with_time_step`): the cells keep that step unless an
+    axis gives ``numerics.dt`` (``auto`` is then resolved for each cell's mesh)."""
+    base = config if isinstance(config, DrillConfig) else load_config(config)
+    try:
+        return with_time_step(base)
+    except ConfigError as exc:
+        raise ConfigError(f"{config}: {exc}" if isinstance(config, (str, Path)) else str(exc)) from None
+
+
 def _plan(base: DrillConfig, axes: list[Axis], task_fields: Mapping[str, Any], strict: bool,
           log: Callable[[str], None]) -> tuple[list[dict], list[dict], int]:
-    """One validated configuration per cell: (cells in grid order, tasks, number of invalid cells).
+    """One validated configuration per cell, its step checked (:func:`drill_env.fem.with_time_step`):
+    (cells in grid order, tasks, number of invalid cells).
     An invalid cell's record is final; a valid cell's is a placeholder until it runs or resumes."""
     cells: list[dict] = []
     tasks: list[dict] = []
@@ -149,7 +162,7 @@ def _plan(base: DrillConfig, axes: list[Axis], task_fields: Mapping[str, Any], s
     for index, combo in enumerate(itertools.product(*(a.values for a in axes))):
         params = dict(zip(paths, combo))
         try:
-            cfg = base.replace(**params) if params else base
+            cfg = with_time_step(base.replace(**params)) if params else base  # the step checked on the cell's mesh
         except ConfigError as exc:
             first_err = first_err or (params, str(exc))
             cells.append(blank_record(index, params, params.get("operation.wob_kn", op["wob_kn"]),
@@ -208,11 +221,11 @@ def sweep(
 
     log = log or (lambda s: None)
     perturbation = DEFAULT_PERTURBATION if perturbation is None else float(perturbation)
-    base = config if isinstance(config, DrillConfig) else load_config(config)
+    base = base_config(config)
     if model is not None:
         if model not in ("fe", "lumped"):
             raise SweepError(f"model = {model!r}: choose fe or lumped")
-        base = base.replace(model=model)
+        base = with_time_step(base.replace(model=model))  # the base's step, checked on the model swept
     _check_run(base, duration, perturbation, sample_dt, backend, workers)
     spec = _controller(controller)
     axis_list = _axes(axes, base)
