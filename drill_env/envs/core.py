@@ -51,7 +51,10 @@ def physics_config(ecfg: EnvConfig) -> DrillConfig:
     if ecfg.dt is not None:
         over["numerics.dt"] = ecfg.dt
     elif not (from_file and base.model != ecfg.model):
-        over["numerics.dt"] = time_step(base)  # the given configuration's step (a file's for the model it states)
+        try:  # the given configuration's step (a file's for the model it states)
+            over["numerics.dt"] = time_step(base)
+        except ConfigError as exc:
+            raise ConfigError(f"{ecfg.config}: {exc}" if from_file else str(exc)) from None
     try:
         return with_time_step(base.replace(**over))
     except ConfigError as exc:
