@@ -32,7 +32,7 @@ LAYOUT = [
     ("bit_speed_max", 10.0), ("wob", 10e3), ("tob", 1000.0), ("depth_of_cut", 1e-3), ("bit_velocity", 0.01),
     ("stuck_fraction", 1.0), ("off_bottom_fraction", 1.0),
 ]
-# the well-context block, last, present with downhole=False too: the string (drill-env 0.2) and the well plan (0.3)
+# the well-context block, last, present with downhole=False too: the string (drill-env 0.2) and the well plan (0.4)
 CONTEXT_02 = [("well_length", 1000.0), ("well_pipe_impedance", 300.0), ("well_f1", 0.5), ("well_bha_weight", 100e3), ("well_bit_radius", 0.1)]
 CONTEXT_03 = [("well_max_inclination", 0.5 * math.pi), ("well_off_bottom_torque", 10e3)]
 CONTEXT = CONTEXT_02 + CONTEXT_03
@@ -43,7 +43,7 @@ def test_observation_layout_is_unchanged_and_derived_from_the_spec():
     assert [(o.name, o.scale) for o in spec.OBSERVATIONS] == LAYOUT + CONTEXT
     ctx = [n for n, _ in CONTEXT]
     assert core.observation_names() == [n for n, _ in LAYOUT] + ctx and core.observation_names(False) == [n for n, _ in LAYOUT[:10]] + ctx
-    assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction", *ctx[:5]), "0.3": tuple(ctx[5:])}
+    assert core.OBS_ADDED == {"0.2": ("off_bottom_fraction", *ctx[:5]), "0.4": tuple(ctx[5:])}
     assert spec.context_indices() == list(range(19, 26)) and spec.context_indices(False) == list(range(10, 17))
     assert spec.measured_indices() == [0, 1, 2, 3] + list(range(10, 19)) and spec.measured_indices(False) == [0, 1, 2, 3]
     assert OBS_SCALES == dict(LAYOUT + CONTEXT)

@@ -41,7 +41,7 @@ def test_context_block_of_the_paper_string_by_hand(paper):
         assert info["well"]["length_m"] == 1200.0 and info["well"]["f1_hz"] == pytest.approx(0.448, abs=5e-4)
     # the scales are documented in the spec rows (and so in the docstring's observation table)
     assert [spec.observation(n).scale for n in CTX] == [1000.0, 300.0, 0.5, 100e3, 0.1, 0.5 * math.pi, 10e3]
-    assert [spec.observation(n).added for n in CTX] == ["0.2"] * 5 + ["0.3"] * 2
+    assert [spec.observation(n).added for n in CTX] == ["0.2"] * 5 + ["0.4"] * 2
     assert not any(spec.observation(n).measured for n in CTX)
     assert all(f"``{n}``" in drill_env.envs.DrillStringEnv.__doc__ for n in CTX)
 

@@ -153,9 +153,9 @@ OBSERVATIONS: tuple[Observation, ...] = (
                 added="0.2", context=True),
     Observation("well_bit_radius", "bit radius a", "m", "radius", _S, False, added="0.2", context=True),
     Observation("well_max_inclination", "largest inclination of the well path (0: vertical)", "rad", "inclination", _S, False,
-                added="0.3", context=True),
+                added="0.4", context=True),
     Observation("well_off_bottom_torque", "soft-string surface torque rotating off bottom, kinetic wall friction (0: vertical)",
-                "N m", "wall_torque", _S, False, added="0.3", context=True),
+                "N m", "wall_torque", _S, False, added="0.4", context=True),
 )
 
 TERMS: tuple[RewardTerm, ...] = (
