@@ -12,7 +12,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from .. import wells as W
+from .. import wells as generator
 from ..config import AUTO_DT_INTERVAL, ConfigError, DrillConfig, load_config
 from ..fem import time_step, with_time_step
 from . import spec
@@ -36,7 +36,7 @@ def as_well_config(value: Any, what: str) -> DrillConfig:
     """A :class:`DrillConfig` from a configuration, a YAML path or a :class:`drill_env.wells.Well`, its
     step resolved for it and checked (:func:`drill_env.fem.with_time_step`; the operating-point search
     replaces its rig and keeps that step)."""
-    if isinstance(value, W.Well):
+    if isinstance(value, generator.Well):
         cfg = value.config
     elif isinstance(value, DrillConfig):
         cfg = value
@@ -70,7 +70,7 @@ def _pool_key(n: int, seed: int, ranges: Mapping[str, Any]) -> str:
     return kernel_source_hash(tuple(sorted(set(KERNEL_SOURCES + POOL_SOURCES))), salt, 20)
 
 
-def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True, **ranges: Any) -> list[W.Well]:
+def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True, **ranges: Any) -> list[generator.Well]:
     """``n`` wells of the generator drawn from ``np.random.default_rng(seed)`` (a well pool): the
     same ``(n, seed, ranges)`` give the same wells, whatever env uses them. With ``cache`` a drawn
     pool is saved in :func:`pool_cache_dir` (keyed on ``n``, ``seed``, the ranges and the physics
@@ -85,7 +85,7 @@ def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True,
         except ConfigError:
             pass  # a damaged cache file: draw again
     rng = np.random.default_rng(seed)
-    wells = [W.draw_well(rng, **ranges) for _ in tqdm(range(n), desc="well pool", unit="well", disable=not progress, leave=False)]
+    wells = [generator.draw_well(rng, **ranges) for _ in tqdm(range(n), desc="well pool", unit="well", disable=not progress, leave=False)]
     if path is not None:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -97,7 +97,7 @@ def draw_pool(n: int, seed: int = 0, progress: bool = False, cache: bool = True,
     return wells
 
 
-def save_pool(path: str | Path, wells: Sequence[W.Well]) -> None:
+def save_pool(path: str | Path, wells: Sequence[generator.Well]) -> None:
     """Write a well pool as JSON (each well's configuration, operating point, regime and
     description): ``well_pool=PATH`` loads it again, the same wells bit for bit."""
     doc = {"format": "drill-env well pool", "version": 1,
@@ -106,7 +106,7 @@ def save_pool(path: str | Path, wells: Sequence[W.Well]) -> None:
     Path(path).write_text(json.dumps(doc, default=float) + "\n")
 
 
-def load_pool(path: str | Path) -> list[W.Well]:
+def load_pool(path: str | Path) -> list[generator.Well]:
     """The wells of a pool written by :func:`save_pool` (``ConfigError`` naming the file if it is not one)."""
     from ..config import make_config
 
@@ -130,7 +130,7 @@ def load_pool(path: str | Path) -> list[W.Well]:
             cfg = with_time_step(make_config(w.config))
         except ConfigError as exc:
             raise ConfigError(f"well_pool = {str(path)!r}: wells.{i}.config: {exc}") from None
-        wells.append(W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, dict(w.description)))
+        wells.append(generator.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, dict(w.description)))
     return wells
 
 
@@ -154,7 +154,7 @@ class _PoolFile(BaseModel):
     wells: list[_PoolWell] = Field(min_length=1, max_length=MAX_POOL)
 
 
-def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[W.Well], what: str) -> None:
+def _check_pool_wells(ecfg: EnvConfig, wells: Sequence[generator.Well], what: str) -> None:
     """Every well of a pool fits the env's options: its step divides ``control_dt`` (or the ``dt``
     option is stable on it) and its nominal rig speed lies inside ``rpm_limits``."""
     cdt = ecfg.control_dt
@@ -183,7 +183,7 @@ def check_wells_options(ecfg: EnvConfig, opts: WellsOptions) -> dict[str, Any]:
     (``0.01 s / k``) divides ``control_dt`` (or ``dt`` is given), their rig speeds (``well_ranges``
     ``rpm``) lie inside ``rpm_limits``. Returns the generator's ranges (``ranges``), the pinned
     configuration (``pinned``), the pool's wells (``pool``, a file or a list) or its size (``pool_size``)."""
-    ranges = W.check_ranges(dict(opts.well_ranges or {}))
+    ranges = generator.check_ranges(dict(opts.well_ranges or {}))
     out: dict[str, Any] = {"ranges": ranges, "pool": None, "pool_size": None}
     c = ecfg.config
     out["pinned"] = None if c is None else as_well_config(c, "config")
@@ -250,7 +250,7 @@ class WellSource:
         self.well_pool_seed = opts.well_pool_seed
         self.start_phases = opts.start_phases
         self.pinned: DrillConfig | None = v["pinned"]
-        self.pool: list[W.Well] | None = v["pool"]
+        self.pool: list[generator.Well] | None = v["pool"]
         if v["pool_size"] is not None:
             n = v["pool_size"]
             self.pool = draw_pool(n, self.well_pool_seed, progress=n >= 16, **self.well_ranges)
@@ -286,18 +286,18 @@ class WellSource:
         string (it answers the questions asked before a reset, e.g. a controller's first tuning)."""
         return self.physics_for(self.pool[0].config if self.pool else self.pinned)
 
-    def operating_point(self, cfg: DrillConfig, rng: np.random.Generator) -> W.Well:
+    def operating_point(self, cfg: DrillConfig, rng: np.random.Generator) -> generator.Well:
         """The generator's operating point on a given well (a :class:`Well` whose ``config`` is ``cfg``)."""
         r = self.ranges
         for _ in range(OPERATING_POINT_SEARCHES):
             high = bool(rng.random() < r["high_weight_share"])
-            w = W.find_operating_point(cfg, rng, high_weight=high, **self.well_ranges)
+            w = generator.find_operating_point(cfg, rng, high_weight=high, **self.well_ranges)
             if w is not None:
-                return W.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, {**w.description, "operating_point": "searched"})
+                return generator.Well(cfg, w.rpm, w.wob_kn, w.perturbation, w.regime, {**w.description, "operating_point": "searched"})
         rpm, wob = cfg.operation.rpm, cfg.operation.wob_kn
         f1 = self.physics_for(cfg).well_context["well_f1"]
-        pert = W.warmup_perturbation(FALLBACK_KAPPA, rpm, f1)
-        return W.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
+        pert = generator.warmup_perturbation(FALLBACK_KAPPA, rpm, f1)
+        return generator.Well(cfg, rpm, wob, pert, "unknown", {"length_m": float(cfg.string.length), "operating_point": "configuration (no stick found)"})
 
     def episode(self, options: Mapping[str, Any] | None, rng: np.random.Generator) -> Episode:
         """The well of an episode from ``rng`` and the reset ``options`` (``well`` pins one): its
@@ -311,7 +311,7 @@ class WellSource:
         phases = 1
         if pin is not None:
             source = "option"
-            well = pin if isinstance(pin, W.Well) else self.operating_point(as_well_config(pin, "reset option well"), rng)
+            well = pin if isinstance(pin, generator.Well) else self.operating_point(as_well_config(pin, "reset option well"), rng)
         elif self.pinned is not None:
             source = "pinned"
             well = self.operating_point(self.pinned, rng)
@@ -322,7 +322,7 @@ class WellSource:
             phases = self.start_phases
         else:
             source = "drawn"
-            well = W.draw_well(rng, **self.well_ranges)
+            well = generator.draw_well(rng, **self.well_ranges)
         ph = self.physics_for(well.config)
         rock = well.config.rock
         scenario: dict[str, Any] = {"rpm": well.rpm, "wob_kn": well.wob_kn, "epsilon_mpa": rock.epsilon / 1e6, "mu": rock.mu,
@@ -451,7 +451,7 @@ class DrillStringWellsEnv(DrillStringEnv):
         return self.source.pinned
 
     @property
-    def well_pool(self) -> list[W.Well] | None:
+    def well_pool(self) -> list[generator.Well] | None:
         """The pool of wells (``well_pool``), None without one."""
         return self.source.pool
 
