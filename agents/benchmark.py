@@ -644,6 +644,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--from-json", nargs="+", default=None, metavar="IN.json",
                    help="run nothing: combine earlier --json outputs (runs of other --groups, or of other policies on the "
                         "same groups, with the same --episodes) and print, write (--json) and plot (--plot) their leaderboard")
+    p.add_argument("--rename", action="append", default=[], metavar="OLD=NEW",
+                   help="with --from-json: call policy OLD (and its rules and ablation, 'OLD [...]') NEW in every file, e.g. a "
+                        "model run from its training folder and again from models/; repeatable")
+    p.add_argument("--common", action="store_true",
+                   help="with --from-json: keep only the policies that every group holds (a file may hold more)")
     return p
 
 
@@ -745,9 +750,32 @@ def _per_episode(pol: Mapping[str, Any]) -> Any:
     return pol.get("per_episode") or {k: v for k, v in pol.items() if k != "env_kwargs"}
 
 
-def _combine(paths: Sequence[str]) -> dict[str, Any]:
+def parse_renames(items: Sequence[str]) -> dict[str, str]:
+    """``--rename OLD=NEW`` items as a mapping (``ValueError`` for an item without ``=`` or a name twice)."""
+    out: dict[str, str] = {}
+    for item in items:
+        old, sep, new = item.partition("=")
+        if not sep or not old.strip() or not new.strip():
+            raise ValueError(f"--rename {item!r}: give OLD=NEW (two policy names)")
+        if old.strip() in out:
+            raise ValueError(f"--rename {item!r}: {old.strip()!r} is renamed twice")
+        out[old.strip()] = new.strip()
+    return out
+
+
+def _renamed(name: str, renames: Mapping[str, str]) -> str:
+    """``name`` with a renamed policy's name replaced, its rule or ablation suffix (``' [...]'``) kept."""
+    for old, new in renames.items():
+        if name == old or name.startswith(old + " ["):
+            return new + name[len(old):]
+    return name
+
+
+def _combine(paths: Sequence[str], renames: Mapping[str, str] | None = None, common: bool = False) -> dict[str, Any]:
     """The union of the groups of several ``--json`` outputs (same episodes and seed offset), and
-    within a group that several hold, the union of their policies (run on the same seeds)."""
+    within a group that several hold, the union of their policies (run on the same seeds).
+    ``renames``: policy names replaced in every file first (:func:`_renamed`); ``common``: only the
+    policies every group holds are kept."""
     groups: dict[str, Any] = {}
     settings: dict[str, Any] = {}
     suite: dict[str, Any] | None = None
@@ -760,6 +788,8 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
         for pols in g.values():
             for pol in pols.values():
                 _upgrade(pol)
+        if renames:
+            g = {name: {_renamed(n, renames): v for n, v in pols.items()} for name, pols in g.items()}
         for name, pols in g.items():
             if name not in groups:
                 groups[name] = dict(pols)
@@ -776,6 +806,10 @@ def _combine(paths: Sequence[str]) -> dict[str, Any]:
         suite = suite or dict(st)
         settings.update(st.get("groups", {}))
     pols = {n: set(g) for n, g in groups.items()}
+    if common and pols:
+        keep = set.intersection(*pols.values())
+        groups = {n: {k: v for k, v in g.items() if k in keep} for n, g in groups.items()}
+        pols = {n: set(g) for n, g in groups.items()}
     every = set.union(*pols.values()) if pols else set()
     short = {n: sorted(every - p) for n, p in pols.items() if p != every}
     if short:
@@ -862,7 +896,7 @@ def _main_from_json(p: argparse.ArgumentParser, a: argparse.Namespace) -> int:
     if problem:
         p.error(problem)
     try:
-        doc = _combine(a.from_json)
+        doc = _combine(a.from_json, parse_renames(a.rename), a.common)
         pols = next(iter(doc["groups"].values()))
         check_report_options(a.pool, a.goal, list(pols), any(x.get("kind") == "controller" for x in pols.values()))
     except ValueError as exc:
@@ -897,6 +931,8 @@ def main(argv: Iterable[str] | None = None) -> int:
     a = p.parse_args(None if argv is None else list(argv))
     if a.from_json:
         return _main_from_json(p, a)
+    if a.rename or a.common:
+        p.error("--rename and --common combine earlier outputs: they need --from-json")
     groups = _selected_groups(p, a)
     if a.episodes < 1:
         p.error(f"--episodes {a.episodes}: must be at least 1")

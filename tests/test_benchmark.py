@@ -389,3 +389,31 @@ def test_the_deviated_group_runs_the_shipped_pool_of_deviated_wells():
     assert all(w.config.wellbore is not None and w.config.wellbore.friction_kinetic > 0 for w in pool)
     env = gym.make(g.env_id, **g.env_kwargs)  # the env takes the group's options
     env.close()
+
+
+def test_from_json_renames_and_keeps_the_common_policies(tmp_path, capsys):
+    # the ten-group leaderboard of docs/benchmark.md from the shipped files: the generalist's suite ran
+    # from its training folder (renamed to its models/ path, its rules and ablation with it), and the
+    # deviated group's file holds more policies than the others (--common keeps the shared ones)
+    files = [str(ROOT / "models" / "wells_ppo_ztorque" / "suite.json"), str(ROOT / "models" / "generalist_ppo" / "suite.json"),
+             str(ROOT / "models" / "generalist_ppo" / "suite_deviated.json")]
+    gen = "ppo:models/generalist_ppo/best_model.zip"
+    with pytest.raises(SystemExit):
+        B.main(["--from-json", *files])  # without --common: the deviated file's extra policies are refused
+    assert "do not hold the same policies" in capsys.readouterr().err
+    out = tmp_path / "ten.json"
+    assert B.main(["--from-json", *files, "--rename", f"ppo:runs/mix/s0/selected_model.zip={gen}", "--common",
+                   "--goal", gen, "--json", str(out), "--no-progress"]) == 0
+    doc = json.loads(out.read_text())
+    assert list(doc["groups"]) == list(B.GROUP_NAMES) and len(B.GROUP_NAMES) == 10
+    for pols in doc["groups"].values():
+        assert gen in pols and gen + " [drive, its mean action]" in pols and gen + " [no well context]" in pols
+        assert not any("runs/mix" in n for n in pols)
+    agg = doc["aggregate"][gen]
+    assert agg["iqm"] == pytest.approx(1.15, abs=0.005)  # docs/benchmark.md's figure
+    with pytest.raises(SystemExit):
+        B.main(["--rename", "a", "--from-json", *files])
+    assert "OLD=NEW" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        B.main(["--common", "--groups", "paper"])
+    assert "need --from-json" in capsys.readouterr().err
