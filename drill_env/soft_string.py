@@ -32,7 +32,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 if TYPE_CHECKING:
     from .config import DrillConfig
@@ -89,6 +88,10 @@ def torque_drag(
     bit_torque: the torque on bit [N m].
     points: output points per arc or section piece.
     """
+    # imported here: scipy.integrate costs about 0.2 s, which every env (this module is imported by the
+    # well context) would otherwise pay at start-up, vertical wells included
+    from scipy.integrate import solve_ivp
+
     survey = np.asarray(stations, dtype=float)
     secs = [(float(a), float(b), float(c)) for a, b, c in sections]
     L = sum(s[0] for s in secs)
