@@ -68,7 +68,7 @@ from .evaluate import (DEFAULT_SETTLE, Entry, Evaluation, check_pairing, control
                        resolve_controllers)
 from .evaluation import stats
 
-__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "GOAL_INDEX_MARGIN", "FixedAction", "pool_policies", "NoContext", "ABLATED_SUFFIX", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
+__all__ = ["aggregate", "aggregate_json", "stability", "format_stability", "best_classical", "normalisation", "plot_profiles", "goal_check", "format_goal", "rules_check", "format_rules", "RULE_LABELS", "GOAL_INDEX_MARGIN", "FixedAction", "pool_policies", "NoContext", "ABLATED_SUFFIX", "RULE_SUFFIXES", "EDGE_RULE", "Group", "STANDARD", "SUITES", "GROUP_NAMES", "SEED_BASE", "SEED_BLOCK", "TRAINING_SEEDS", "scaled_config",
            "group_seed", "run_suite", "leaderboard", "format_leaderboard", "plot_leaderboard", "main"]
 
 SEED_BASE = 20000  # the first seed of the suite
@@ -514,6 +514,80 @@ def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool =
     return title + "\n\n" + "\n".join(lines)
 
 
+#: the rules a model must beat before it is credited with learning, as they are named after the model
+RULE_LABELS = {RULE_SUFFIXES[0]: "zero action", RULE_SUFFIXES[1]: "its mean action", "": "WOB edge"}
+
+
+def _rule_episodes(pols: Mapping[str, Any], policy: str, suffix: str) -> np.ndarray | None:
+    """Per-episode returns of one of ``policy``'s rules in a group, paired with its own episodes: the
+    rule's row (``policy + suffix``, or :data:`EDGE_RULE` for ``suffix == ""``); for a pooled policy
+    (:func:`pool_policies`), its members' rules one after the other (the edge rule, which is the same
+    for every member, repeated). ``None`` if the group does not hold it."""
+    members = pols[policy].get("pooled_from") or [policy]
+    if suffix == "":
+        if EDGE_RULE not in pols:
+            return None
+        return np.tile(_episodes(pols[EDGE_RULE], RANK_METRIC), len(members))
+    if not all(m + suffix in pols for m in members):
+        return None
+    return np.concatenate([_episodes(pols[m + suffix], RANK_METRIC) for m in members])
+
+
+def rules_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: str) -> list[dict[str, Any]]:
+    """Per group: ``policy``'s IQM return against each simple rule the group holds for it (its drive
+    with zero action, with its mean action, and Z-torque with the WOB at the band's edge; from
+    ``--rules``): the rule's IQM return, the paired mean difference (policy − rule) over the episodes
+    with its 95 % bootstrap interval, the fraction of episodes the policy does better, and whether
+    the policy's IQM is above the rule's. ``generated``: the group runs generated wells
+    (``DrillStringWells-v0``), where the goal asks the policy to beat every rule. ``[]`` when no group
+    holds a rule of ``policy``."""
+    rows = []
+    for g, pols in groups.items():
+        if policy not in pols:
+            raise ValueError(f"policy {policy!r} is not in group {g!r} (policies: {', '.join(pols)})")
+        x = _episodes(pols[policy], RANK_METRIC)
+        rules = []
+        for suffix, label in RULE_LABELS.items():
+            y = _rule_episodes(pols, policy, suffix)
+            if y is None or y.size != x.size:
+                continue
+            d = x - y
+            ok = np.isfinite(d)
+            lo, hi = stats.bootstrap_interval([d[ok]], np.mean)
+            r = float(stats.iqm(y[np.isfinite(y)])) if np.isfinite(y).any() else math.nan
+            rules.append({"rule": label, "return": r, "paired_mean": float(np.mean(d[ok])) if ok.any() else math.nan,
+                          "paired_ci95": [lo, hi], "better_fraction": float(np.mean(d[ok] > 0)) if ok.any() else math.nan,
+                          "beaten": bool(_point(pols[policy], RANK_METRIC) > r)})
+        if rules:
+            rows.append({"group": g, "generated": pols[policy].get("env_id") == "DrillStringWells-v0",
+                         "return": _point(pols[policy], RANK_METRIC), "rules": rules})
+    return rows
+
+
+def format_rules(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool = False) -> str:
+    labels = [lab for lab in RULE_LABELS.values() if any(r["rule"] == lab for row in rows for r in row["rules"])]
+    head = ["group", "return (IQM)", *[f"{lab}: IQM, paired Δ [95 %], better in" for lab in labels], "beats them all"]
+    body = []
+    for row in rows:
+        by = {r["rule"]: r for r in row["rules"]}
+        cells = [f"{by[lab]['return']:.0f}, {by[lab]['paired_mean']:+.0f} [{by[lab]['paired_ci95'][0]:+.0f}, "
+                 f"{by[lab]['paired_ci95'][1]:+.0f}], {by[lab]['better_fraction']:.0%}" if lab in by else "-" for lab in labels]
+        body.append([row["group"] + (" (generated wells)" if row["generated"] else ""), f"{row['return']:.0f}", *cells,
+                     "yes" if all(r["beaten"] for r in row["rules"]) else
+                     "no: " + ", ".join(r["rule"] for r in row["rules"] if not r["beaten"])])
+    gen = [r for r in rows if r["generated"]]
+    won = [r["group"] for r in gen if all(x["beaten"] for x in r["rules"])]
+    title = (f"simple rules of {policy}: its IQM return is above every rule's in {len(won)} of the {len(gen)} generated-well "
+             f"groups{' (' + ', '.join(won) + ')' if won else ''}; paired Δ: mean of (policy - rule) over the same episodes")
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
+    else:
+        w = [max(len(x[j]) for x in [head] + body) for j in range(len(head))]
+        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
+        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(b)) for b in body]
+    return title + "\n\n" + "\n".join(lines)
+
+
 def _ci(v: float, ci: Sequence[float], digits: int = 2) -> str:
     if not math.isfinite(v):
         return "n/a"
@@ -821,8 +895,10 @@ def _combine(paths: Sequence[str], renames: Mapping[str, str] | None = None, com
 
 
 def _print_goals(p: argparse.ArgumentParser, groups: Mapping[str, Any], policies: Sequence[str], markdown: bool) -> dict[str, Any]:
-    """Print the goal check of each ``--goal`` policy; ``{"goal": {policy: rows}}`` for the JSON (``{}`` without)."""
-    out = {}
+    """Print the goal check of each ``--goal`` policy and, where the groups hold its simple rules
+    (``--rules``), the rules check; ``{"goal": {policy: rows}, "rules": {policy: rows}}`` for the JSON
+    (``{}`` without)."""
+    out, rules_out = {}, {}
     for pol in policies:
         try:
             rows = goal_check(groups, pol)
@@ -831,7 +907,12 @@ def _print_goals(p: argparse.ArgumentParser, groups: Mapping[str, Any], policies
         print()
         print(format_goal(rows, pol, markdown))
         out[pol] = rows
-    return {"goal": out} if out else {}
+        rules = rules_check(groups, pol)
+        if rules:
+            print()
+            print(format_rules(rules, pol, markdown))
+            rules_out[pol] = rules
+    return ({"goal": out} if out else {}) | ({"rules": rules_out} if rules_out else {})
 
 
 def planned_policies(controllers: Sequence[str], model_names: Sequence[str], rules: bool = False,

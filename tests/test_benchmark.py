@@ -391,26 +391,70 @@ def test_the_deviated_group_runs_the_shipped_pool_of_deviated_wells():
     env.close()
 
 
+def test_rules_check_pairs_the_episodes_and_pools_the_seeds():
+    # a model against its three rules in a generated-well group and a paper-string one: IQM above the
+    # rule's, paired mean difference over the same episodes, the fraction of episodes it does better
+    zero, shift = (B.RULE_SUFFIXES[0], B.RULE_SUFFIXES[1])
+    a = [10.0, 12.0, 14.0, 16.0]
+    wells = {"m": {**_pol(a, "model"), "env_id": "DrillStringWells-v0"}, "m" + zero: _pol([9.0, 11.0, 13.0, 15.0], "rule"),
+             "m" + shift: _pol([11.0, 13.0, 15.0, 17.0], "rule"), B.EDGE_RULE: _pol([0.0, 0.0, 0.0, 40.0], "rule")}
+    paper = {"m": {**_pol(a, "model"), "env_id": "DrillString-v0"}, "m" + zero: _pol([0.0] * 4, "rule")}
+    rows = B.rules_check({"wells": wells, "paper": paper}, "m")
+    w, pp = rows
+    assert w["generated"] and not pp["generated"]
+    by = {r["rule"]: r for r in w["rules"]}
+    assert by["zero action"]["paired_mean"] == pytest.approx(1.0) and by["zero action"]["better_fraction"] == 1.0
+    assert by["zero action"]["paired_ci95"] == pytest.approx([1.0, 1.0])  # a constant difference
+    assert by["its mean action"]["paired_mean"] == pytest.approx(-1.0) and not by["its mean action"]["beaten"]
+    # the edge rule's IQM (0) is below the model's though its mean difference is negative (-10 + 40 in one episode)
+    assert by["WOB edge"]["beaten"] and by["WOB edge"]["paired_mean"] == pytest.approx(13.0 - 10.0)
+    assert [r["rule"] for r in pp["rules"]] == ["zero action"]
+    text = B.format_rules(rows, "m", markdown=True)
+    assert "above every rule's in 0 of the 1 generated-well groups" in text and "no: its mean action" in text
+    # a pooled policy is checked against its members' rules, episode by episode
+    groups = {"wells": {**wells, "n": {**_pol([0.0, 0.0, 0.0, 0.0], "model"), "env_id": "DrillStringWells-v0"},
+                        "n" + zero: _pol([1.0] * 4, "rule"), "n" + shift: _pol([-1.0] * 4, "rule")}}
+    for pol in groups["wells"].values():
+        pol["per_episode"]["stick_slip_severity"] = [0.1] * 4
+    pooled = B.pool_policies(groups, "both", ["m", "n"])
+    (row,) = B.rules_check(pooled, "both")
+    by = {r["rule"]: r for r in row["rules"]}
+    assert by["zero action"]["paired_mean"] == pytest.approx((4 * 1.0 - 4 * 1.0) / 8)
+    assert by["its mean action"]["better_fraction"] == pytest.approx(0.5)
+    assert B.rules_check({"paper": {"m": _pol(a, "model")}}, "m") == []  # no rule rows: no check
+    with pytest.raises(ValueError, match="not in group"):
+        B.rules_check({"paper": paper}, "nobody")
+
+
 def test_from_json_renames_and_keeps_the_common_policies(tmp_path, capsys):
-    # the ten-group leaderboard of docs/benchmark.md from the shipped files: the generalist's suite ran
-    # from its training folder (renamed to its models/ path, its rules and ablation with it), and the
-    # deviated group's file holds more policies than the others (--common keeps the shared ones)
-    files = [str(ROOT / "models" / "wells_ppo_ztorque" / "suite.json"), str(ROOT / "models" / "generalist_ppo" / "suite.json"),
-             str(ROOT / "models" / "generalist_ppo" / "suite_deviated.json")]
-    gen = "ppo:models/generalist_ppo/best_model.zip"
+    # the ten-group leaderboard of docs/benchmark.md from the shipped files: the classical controllers
+    # and older agents (wells_ppo_ztorque, generalist_mix256_ppo), the generalist and its two other seeds
+    # (run from their training folders: --rename gives a seed a name, its rules and ablation with it);
+    # the deviated group's file holds more policies than the others (--common keeps the shared ones)
+    m = ROOT / "models"
+    files = [str(m / "wells_ppo_ztorque" / "suite.json"), str(m / "generalist_mix256_ppo" / "suite.json"),
+             str(m / "generalist_mix256_ppo" / "suite_deviated.json"), str(m / "generalist_ppo" / "suite.json"),
+             str(m / "generalist_ppo" / "suite_other_seeds.json")]
+    gen, old, s0 = "ppo:models/generalist_ppo/best_model.zip", "ppo:models/generalist_mix256_ppo/best_model.zip", "generalist seed 0"
     with pytest.raises(SystemExit):
         B.main(["--from-json", *files])  # without --common: the deviated file's extra policies are refused
     assert "do not hold the same policies" in capsys.readouterr().err
     out = tmp_path / "ten.json"
-    assert B.main(["--from-json", *files, "--rename", f"ppo:runs/mix/s0/selected_model.zip={gen}", "--common",
+    assert B.main(["--from-json", *files, "--rename", f"ppo:runs/pool/p1024_s0/selected_model.zip={s0}", "--common",
+                   "--pool", f"three seeds={gen},{s0},ppo:runs/pool/p1024_s2/selected_model.zip",
                    "--goal", gen, "--json", str(out), "--no-progress"]) == 0
     doc = json.loads(out.read_text())
     assert list(doc["groups"]) == list(B.GROUP_NAMES) and len(B.GROUP_NAMES) == 10
     for pols in doc["groups"].values():
         assert gen in pols and gen + " [drive, its mean action]" in pols and gen + " [no well context]" in pols
-        assert not any("runs/mix" in n for n in pols)
-    agg = doc["aggregate"][gen]
-    assert agg["iqm"] == pytest.approx(1.15, abs=0.005)  # docs/benchmark.md's figure
+        assert s0 + " [drive, its mean action]" in pols and not any("p1024_s0" in n for n in pols)
+    # docs/benchmark.md's figures
+    agg = doc["aggregate"]
+    assert agg[gen]["iqm"] == pytest.approx(1.32, abs=0.005) and agg[old]["iqm"] == pytest.approx(1.15, abs=0.005)
+    assert agg["three seeds"]["iqm"] == pytest.approx(1.20, abs=0.005)
+    assert sum(r["return_ok"] and r["index_ok"] for r in doc["goal"][gen]) == 6
+    beaten = [r["group"] for r in doc["rules"][gen] if r["generated"] and all(x["beaten"] for x in r["rules"])]
+    assert beaten == ["wells", "long"]
     with pytest.raises(SystemExit):
         B.main(["--rename", "a", "--from-json", *files])
     assert "OLD=NEW" in capsys.readouterr().err
