@@ -15,7 +15,8 @@ pytest.importorskip("stable_baselines3")
 
 
 def test_models_are_shipped():
-    assert {p.name for p in MODELS} >= {"ppo_stiff", "ppo_ztorque", "sac_ztorque", "wells_ppo_ztorque", "generalist_ppo"}
+    assert {p.name for p in MODELS} >= {"ppo_stiff", "ppo_ztorque", "sac_ztorque", "wells_ppo_ztorque", "generalist_ppo",
+                                          "generalist_mix256_ppo"}
 
 
 @pytest.mark.parametrize("path", MODELS, ids=[p.name for p in MODELS])

@@ -1,16 +1,20 @@
-# The generalist on a mixed batch: PPO on top of the Z-torque drive, half of its rows on the generator's
-# wells (a pool of 256, well_pool_seed 0) and half on the paper string with DrillString-v0's scenario
+# The generalist on a mixed batch (models/generalist_ppo): PPO on top of the Z-torque drive, half of its rows
+# on the generator's wells (a pool of 1024, well_pool_seed 0) and half on the paper string with DrillString-v0's scenario
 # ranges, the realism knobs drawn per episode on both (domain randomisation): set-point latency 0-0.5 s,
 # telemetry delay of the downhole entries 0-3 s, sensor noise sigma 0-0.05 (observation units).
+#   python -m drill_env.make_pool 1024 --seed 0 --out runs/pool1024.json   # once, on an idle machine (81 s)
 #   python train.py --algo ppo --env-id DrillStringWells-v0 --config configs/train/generalist_mix_ppo.yaml \
-#       --eval-env-kwargs '{"well_pool": 16, "well_pool_seed": 1}' --seed S
+#       --eval-freq 0 --seed S --out runs/mix/sS
+# A pool of 1024 wells instead of 256 (models/generalist_mix256_ppo: --env-kwargs '{"well_pool": 256}') lifted
+# the three seeds pooled from 1.11 [1.08, 1.14] to 1.19 [1.15, 1.22] on the suite's nine groups; 24 of the 32
+# rows on wells (generalist_wide_ppo.yaml) did worse on validation.
 # Why the paper string is in the batch: six of the benchmark's nine groups are the paper string under a
 # condition (latency, telemetry delay, mistuning, high weight), and agents trained on generated wells
 # alone scored below constant set-points there; the wells groups draw wells no training row sees.
 # Exploration and step size are those of the low-exploration variant of configs/train/generalist_ppo.yaml
 # (log_std_init -2, learning rate 3e-4), the best of the variants compared (see docs, "Agents that generalise").
-# Model selection: checkpoints every 5 % of the run, scored by agents.benchmark on the validation seeds
-# (--seed-offset 500: wells and scenarios the suite never draws); EvalCallback's best_model.zip is kept too.
+# Model selection: checkpoints every 5 % of the run, scored by agents.model_selection on the validation seeds
+# (agents.benchmark --seed-offset 500 --episodes 12: wells and scenarios the suite never draws).
 
 DrillStringWells-v0:
   n_timesteps: !!float 8e6
@@ -33,7 +37,7 @@ DrillStringWells-v0:
     drive: z_torque
     control_dt: 0.1
     max_episode_steps: 300
-    well_pool: 256
+    well_pool: 1024
     well_pool_seed: 0
     setpoint_latency_range: [0.0, 0.5]
     telemetry_delay_range: [0.0, 3.0]
