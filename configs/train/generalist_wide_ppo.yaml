@@ -10,7 +10,7 @@
 # Result (drill-env 0.4, seeds 0 and 1; seed 2 was stopped at 3.3 M steps once the first two were below the
 # 16-row recipe on validation: 1.17 and 1.02 against 1.21-1.38): on the suite's ten groups 1.05 and 0.99, pooled
 # 1.03 [0.92, 1.08], below its own fixed shift (1.11 [1.06, 1.15]) and below generalist_mix_ppo.yaml's three
-# seeds (1.20 [1.16, 1.24]). Fewer paper-string rows cost more on the paper-string groups than the wells gained.
+# seeds (1.20 [1.16, 1.24]), on the generated wells too (IQM return on wells 2342 against 3102).
 
 DrillStringWells-v0:
   n_timesteps: !!float 8e6
