@@ -495,6 +495,17 @@ def goal_check(groups: Mapping[str, Mapping[str, Mapping[str, Any]]], policy: st
     return rows
 
 
+def _table(head: Sequence[str], body: Sequence[Sequence[str]], markdown: bool) -> str:
+    """A table of strings: Markdown, or plain text in aligned columns under a rule."""
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
+    else:
+        w = [max(len(x[j]) for x in [head, *body]) for j in range(len(head))]
+        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
+        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(b)) for b in body]
+    return "\n".join(lines)
+
+
 def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool = False) -> str:
     head = ["group", "return (IQM)", "best classical return", "severity (IQM)", f"best classical severity (+{GOAL_INDEX_MARGIN:g})", "goal"]
     body = [[r["group"], f"{r['return']:.0f}" + (" (tied)" if r.get("return_tied") else ""),
@@ -505,13 +516,7 @@ def format_goal(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool =
     met = sum(r["return_ok"] and r["index_ok"] for r in rows)
     title = (f"goal of {policy}: met in {met} of {len(rows)} groups (IQM return >= best classical or tied by the 95 % intervals, "
              f"severity <= best classical + {GOAL_INDEX_MARGIN:g})")
-    if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
-    else:
-        w = [max(len(x[j]) for x in [head] + body) for j in range(len(head))]
-        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
-        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(b)) for b in body]
-    return title + "\n\n" + "\n".join(lines)
+    return title + "\n\n" + _table(head, body, markdown)
 
 
 #: the rules a model must beat before it is credited with learning, as they are named after the model
@@ -579,13 +584,7 @@ def format_rules(rows: Sequence[Mapping[str, Any]], policy: str, markdown: bool 
     won = [r["group"] for r in gen if all(x["beaten"] for x in r["rules"])]
     title = (f"simple rules of {policy}: its IQM return is above every rule's in {len(won)} of the {len(gen)} generated-well "
              f"groups{' (' + ', '.join(won) + ')' if won else ''}; paired Δ: mean of (policy - rule) over the same episodes")
-    if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(b) + " |" for b in body]
-    else:
-        w = [max(len(x[j]) for x in [head] + body) for j in range(len(head))]
-        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
-        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(b)) for b in body]
-    return title + "\n\n" + "\n".join(lines)
+    return title + "\n\n" + _table(head, body, markdown)
 
 
 def _ci(v: float, ci: Sequence[float], digits: int = 2) -> str:
@@ -600,14 +599,7 @@ def format_leaderboard(board: Sequence[Mapping[str, Any]], group_names: Sequence
     rows = [[("=" if r["tied"] else "") + str(r["rank"]), r["policy"], _ci(r["iqm"], r["ci95"]),
              _ci(r["prob_improvement"], r["prob_improvement_ci95"]), *[str(r["ranks"].get(g, "-")) for g in group_names],
              f"{r['mean_rank']:.2f}"] for r in board]
-    if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
-    else:
-        w = [max(len(x[j]) for x in [head] + rows) for j in range(len(head))]
-        lines = ["  ".join(h.ljust(w[j]) for j, h in enumerate(head)), "  ".join("-" * x for x in w)]
-        lines += ["  ".join(x.ljust(w[j]) for j, x in enumerate(r)) for r in rows]
-    return "\n".join(lines)
+    return _table(head, rows, markdown)
 
 
 LEADERBOARD_NOTE = ("ordered by the interquartile mean of the return normalised per group (0 = constant set-points, 1 = the "
